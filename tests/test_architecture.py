@@ -26,6 +26,7 @@ ALLOWED = {
     "backends": {"source", "diagnostics", "ir", "files"},
     "rules": {"source", "diagnostics", "syntax", "semantic", "ir", "anthropometry"},
     "format": {"source", "diagnostics", "syntax", "files"},
+    "pictures": {"source", "diagnostics", "ir", "files", "backends.scene"},
     "lsp": {"source", "diagnostics", "syntax", "semantic", "ir", "rules", "format", "anthropometry"},
 }
 TOP = {"cli", "commands", "__init__", "__main__"}  # the top layer may import anything

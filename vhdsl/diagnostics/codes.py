@@ -74,6 +74,10 @@ _TABLE = [
     # -- the tool
     Code("VH901", "io.error", E, "a file could not be read or written"),
     Code("VH902", "internal.error", E, "a bug in vhc"),
+    # -- pictures and the viewer (vhc plot, render, view)
+    Code("VH940", "tool.missing-extra", E, "a command needs an optional package that is not installed"),
+    Code("VH941", "tool.viewer-assets", E, "the viewer's browser files (X_ITE) are not installed"),
+    Code("VH942", "tool.no-video-writer", E, "no writer for the animation format asked for"),
 ]
 
 CODES: dict[str, Code] = {c.code: c for c in _TABLE}

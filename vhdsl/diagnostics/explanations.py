@@ -401,4 +401,37 @@ Any input that makes vhc raise an unexpected exception.
 ## Fix
 Report it with the input that caused it (set `VHC_DEBUG=1` for a traceback).
 """,
+    "VH940": """
+## What it does
+Reports that `vhc plot` or `vhc render` needs a package that is an optional extra
+(matplotlib, or Pillow for a `.gif`) and it is not installed.
+## Why
+The core compiler stays small; pictures are an extra. The exit status is 2 and nothing is written.
+## Example
+`vhc plot examples/walk.vh -o walk.png` without matplotlib installed.
+## Fix
+`pip install "vhdsl[plot]"`.
+""",
+    "VH941": """
+## What it does
+Reports that `vhc view` cannot find the X_ITE browser files it serves to the page.
+## Why
+The page plays the compiled X3D in X_ITE, served from this machine; nothing is fetched
+from the internet at run time, so X_ITE must be installed once with npm.
+## Example
+`vhc view examples/walk.vh` before the viewer's assets were installed.
+## Fix
+Run `bash vhdsl/viewer/install.sh` (npm ci of the pinned X_ITE), or point `VHC_XITE_DIR`
+at the `dist` folder of an installed `x_ite` package.
+""",
+    "VH942": """
+## What it does
+Reports that `vhc render -o out.mp4` found no video writer (ffmpeg) for matplotlib.
+## Why
+An `.mp4` needs an encoder that vhc does not ship; `.gif` needs only Pillow.
+## Example
+`vhc render examples/walk.vh -o walk.mp4` on a machine without ffmpeg.
+## Fix
+Write a `.gif` instead, or install ffmpeg.
+""",
 }
