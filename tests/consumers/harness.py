@@ -41,6 +41,8 @@ __all__ = [
     "tovrmlx3d_check",
     "view3dscene_screenshot",
     "png_info",
+    "gltf_check",
+    "blender_gltf",
 ]
 
 
@@ -319,3 +321,90 @@ if __name__ == "__main__":  # pragma: no cover - manual use
         print(res["file"], "loaded" if res["loaded"] else "FAILED", xite_problems(res))
     for f in files:
         print(f, "tovrmlx3d:", tovrmlx3d_check(f))
+
+
+# --------------------------------------------------------------------------------------
+# glTF: Khronos glTF-Validator and three.js (one Node process for many files)
+
+GLTF_SCRIPT = HERE / "gltf_check.mjs"
+
+
+def gltf_check(entries: Iterable[Mapping], *, timeout: float | None = None) -> list[dict]:
+    """Validate each glTF/GLB file and read it back in three.js, in one Node process.
+
+    ``entries``: ``{"file": path, "samples": [{"animation": name, "times": [...]}, ...]}``
+    (``samples`` optional). Returns one dict per entry, in order::
+
+        {"file": "/abs/path",
+         "validator": {"numErrors", "numWarnings", "numInfos", "numHints",
+                       "messages": [{"code", "message", "severity", "pointer"}]},
+         "three": {"error": None | "...", "warnings": [...], "nodes": [...],
+                   "animations": [{"name", "duration"}], "rest": {joint: [x, y, z]},
+                   "samples": [{"animation", "frames": [{"time", "joints": {...}}]}]}}
+
+    Joints are the first skin's nodes (every node when there is no skin), by name, at
+    the world position of their origin.
+    """
+    entries = [{**dict(e), "file": str(Path(e["file"]).resolve())} for e in entries]
+    if not entries:
+        return []
+    node = _which("node")
+    for module in ("gltf-validator", "three"):
+        if not (NODE_MODULES / module / "package.json").is_file():
+            raise ConsumerToolMissing(f"npm package '{module}' is not installed in {NODE_MODULES}; run tests/consumers/install.sh")
+    if timeout is None:
+        timeout = 60.0 + 5.0 * len(entries)
+    with tempfile.TemporaryDirectory(prefix="gltf_batch_") as tmp:
+        batch = Path(tmp) / "batch.json"
+        batch.write_text(json.dumps(entries))
+        try:
+            proc = subprocess.run([node, str(GLTF_SCRIPT), "--batch", str(batch)], cwd=HERE, capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL)
+        except subprocess.TimeoutExpired as exc:
+            raise ConsumerToolError(f"glTF batch of {len(entries)} files timed out after {timeout:.0f} s") from exc
+    if proc.returncode != 0:
+        raise ConsumerToolError(f"gltf_check.mjs exited {proc.returncode}:\n{proc.stderr[-4000:]}")
+    try:
+        results = json.loads(proc.stdout)
+    except json.JSONDecodeError as exc:
+        raise ConsumerToolError(f"gltf_check.mjs printed no JSON: {exc}\nstderr: {proc.stderr[-2000:]}") from exc
+    if len(results) != len(entries):
+        raise ConsumerToolError(f"gltf_check.mjs returned {len(results)} results for {len(entries)} files")
+    return results
+
+
+# --------------------------------------------------------------------------------------
+# Blender's glTF importer (Debian `blender`, headless; many files per start)
+
+BLENDER_GLTF_SCRIPT = HERE / "blender_gltf.py"
+
+
+def blender_gltf(entries: Iterable[Mapping], *, timeout: float | None = None) -> list[dict]:
+    """Import each glTF/GLB file in Blender and read joint world positions back.
+
+    ``entries``: ``{"file": path, "joints": [names], "samples": [{"animation": name,
+    "times": [...]}]}``. Returns one dict per entry, in order (see blender_gltf.py):
+    ``{"file", "error", "animations", "fps", "rest": {joint: xyz},
+    "samples": [{"animation", "frames": [{"time", "joints"}]}]}``, positions in glTF's
+    frame (+Y up).
+    """
+    entries = [{**dict(e), "file": str(Path(e["file"]).resolve())} for e in entries]
+    if not entries:
+        return []
+    blender = _which("blender")
+    if timeout is None:
+        timeout = 120.0 + 10.0 * len(entries)
+    with tempfile.TemporaryDirectory(prefix="blender_gltf_") as tmp:
+        batch, out = Path(tmp) / "batch.json", Path(tmp) / "out.json"
+        batch.write_text(json.dumps(entries))
+        env = dict(os.environ, HOME=tmp)  # no user preferences, no stray config
+        cmd = [blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python", str(BLENDER_GLTF_SCRIPT), "--", str(batch), str(out)]
+        try:
+            proc = subprocess.run(cmd, cwd=HERE, capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL, env=env)
+        except subprocess.TimeoutExpired as exc:
+            raise ConsumerToolError(f"Blender batch of {len(entries)} files timed out after {timeout:.0f} s") from exc
+        if proc.returncode != 0 or not out.is_file():
+            raise ConsumerToolError(f"blender exited {proc.returncode}:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+        results = json.loads(out.read_text())
+    if len(results) != len(entries):
+        raise ConsumerToolError(f"blender_gltf.py returned {len(results)} results for {len(entries)} files")
+    return results

@@ -2,7 +2,8 @@
 # Install everything the consumer tests (tests/consumers) need, on a fresh Debian 12
 # machine with Node.js/npm and Python already present. Idempotent: safe to run again.
 #   - Debian: view3dscene (brings tovrmlx3d) and xvfb (xvfb-run) for the Castle checks
-#   - npm:    x_ite + x_ite-node from the committed package-lock.json, scripts disabled
+#   - npm:    x_ite + x_ite-node (X3D/VRML), gltf-validator + three (glTF) from the
+#             committed package-lock.json, scripts disabled
 #             (.npmrc ignore-scripts=true: skia-canvas's postinstall downloads a binary
 #             from outside the registries; xite_preload.js stands in for it)
 set -euo pipefail
@@ -32,4 +33,5 @@ npm ci --ignore-scripts --no-audit --no-fund
 # Smoke check: the tools answer.
 tovrmlx3d --version >/dev/null
 node -e 'require("./xite_preload.js"); require("x_ite-node"); process.exit(0)'
+node --input-type=module -e 'import "gltf-validator"; import "three/examples/jsm/loaders/GLTFLoader.js";'
 echo "consumer tools installed: $(tovrmlx3d --version 2>&1 | head -1); x_ite $(node -p 'JSON.parse(require("fs").readFileSync("node_modules/x_ite/package.json")).version'); x_ite-node $(node -p 'JSON.parse(require("fs").readFileSync("node_modules/x_ite-node/package.json")).version')"

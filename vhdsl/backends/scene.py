@@ -220,17 +220,27 @@ class Options:
     fps: float | None = None
 
 
-def bone_geometry(style: str, fmt) -> dict | None:
-    """Template data for the shared bone shape, or None for ``--bone none``."""
+def bone_shape(style: str) -> tuple[np.ndarray, list[tuple[int, ...]]] | None:
+    """(points (P, 3), faces) of the bone shape in its own units (scaled per segment by
+    :func:`bone_scale`), or None for ``--bone none``. Faces are counter-clockwise seen
+    from outside; the seed's are triangles, the box's quadrilaterals."""
     if style == "none":
         return None
     if style == "box":
         points = np.array([[x, y, z] for x in (0.0, 1.0) for y in (0.5, -0.5) for z in (0.5, -0.5)])
-        faces = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+        return points, [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    return TEMPLATE_POINTS, TEMPLATE_FACES
+
+
+def bone_geometry(style: str, fmt) -> dict | None:
+    """Template data for the shared bone shape, or None for ``--bone none``."""
+    shape = bone_shape(style)
+    if shape is None:
+        return None
+    points, faces = shape
+    if style == "box":
         what = "a box from the joint to the segment's end"
     else:
-        points = TEMPLATE_POINTS
-        faces = TEMPLATE_FACES
         what = "the seed paper's template bone, 26.4 units along +x from its apex"
     from vhdsl.backends import names
 

@@ -1,4 +1,4 @@
-"""`vhc compile FILE -o OUT`: write a skeleton and its motion(s) as VRML97 or X3D."""
+"""`vhc compile FILE -o OUT`: write a skeleton and its motion(s) as VRML97, X3D or glTF 2.0."""
 
 from __future__ import annotations
 
@@ -10,18 +10,18 @@ from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, UsageError, load_model
 def register(sub) -> None:
     p = sub.add_parser(
         "compile",
-        help="compile a file to VRML97 (.wrl) or X3D/H-Anim (.x3d, .x3dv)",
+        help="compile a file to VRML97 (.wrl), X3D/H-Anim (.x3d, .x3dv) or glTF 2.0 (.gltf, .glb)",
         description=(
-            "Compile a .vh file to a VRML97 world or an X3D HAnimHumanoid. The output is "
+            "Compile a .vh file to a VRML97 world, an X3D HAnimHumanoid or a skinned glTF 2.0 asset. The output is "
             "written atomically: on any error nothing is written and an existing OUT is left as it was."
         ),
     )
     p.add_argument("file", metavar="FILE")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file; its extension picks the target unless --target is given")
-    p.add_argument("--target", choices=["vrml97", "x3d", "x3dv"], help="vrml97 (.wrl), x3d (.x3d, XML) or x3dv (.x3dv, classic encoding)")
+    p.add_argument("--target", choices=["vrml97", "x3d", "x3dv", "gltf", "glb"], help="vrml97 (.wrl), x3d (.x3d, XML), x3dv (.x3dv, classic encoding), gltf (.gltf, JSON) or glb (.glb, binary glTF)")
     which = p.add_mutually_exclusive_group()
     which.add_argument("--motion", metavar="NAME", help="the motion to write (default: the file's first motion)")
-    which.add_argument("--all-motions", action="store_true", help="every motion of the skeleton (one TimeSensor each; only the first is enabled)")
+    which.add_argument("--all-motions", action="store_true", help="every motion of the skeleton (X3D: one TimeSensor each, only the first enabled; glTF: one animation each)")
     p.add_argument("--skeleton", metavar="NAME", help="the skeleton to write (default: the motion's, or the file's first)")
     p.add_argument("--fps", type=float, metavar="F", help="sampling rate for joints whose motion a browser cannot reproduce exactly (default: 30)")
     p.add_argument("--x3d-version", choices=["3.3", "4.0"], default=None, help="X3D version: 4.0 (HAnim 2.0, default) or 3.3 (H-Anim component)")
@@ -39,8 +39,8 @@ def run(args) -> int:
 
     target = args.target or target_for(args.output)
     if target is None:
-        raise UsageError(f"cannot tell the target from `{args.output}`: name it .wrl, .x3d or .x3dv, or give --target")
-    if args.x3d_version and target == "vrml97":
+        raise UsageError(f"cannot tell the target from `{args.output}`: name it .wrl, .x3d, .x3dv, .gltf or .glb, or give --target")
+    if args.x3d_version and target not in ("x3d", "x3dv"):
         raise UsageError("--x3d-version applies to the x3d and x3dv targets only")
 
     model, status = load_model(args.file, params, args.format)
@@ -69,7 +69,7 @@ def run(args) -> int:
     from vhdsl.files import write_atomic
 
     try:
-        write_atomic(args.output, text.encode("utf-8"))
+        write_atomic(args.output, text if isinstance(text, bytes) else text.encode("utf-8"))
     except OSError as error:
         print_diagnostics([diagnostic("VH901", f"cannot write `{args.output}`: {error.strerror or error}", None)], {}, args.format)
         return EXIT_FAILURE
