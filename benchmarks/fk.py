@@ -10,7 +10,7 @@ numpy, clear the OpenBLAS overrides for that command only (see
 Both sides compute world positions and orientations of the 17 joints of
 stdlib/humanoid.vh for 100,000 random float64 poses:
 
-* **MuJoCo**: the same IR written as MJCF (vhdsl.ir.mjcf), then per frame
+* **MuJoCo**: the same IR written as MJCF (vhdsl.backends.mjcf), then per frame
   ``data.qpos[:] = q[i]; mj_kinematics(model, data); xpos[i] = data.xpos`` — it
   computes xmat too but keeps the positions only;
 * **vhdsl** ``forward(q)``: positions (N, J, 3) *and* rotations (N, J, 3, 3) stored
@@ -38,7 +38,7 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 
 import vhdsl  # noqa: E402
-from vhdsl.ir.mjcf import to_mjcf  # noqa: E402
+from vhdsl.backends.mjcf import to_mjcf  # noqa: E402
 
 
 def random_poses(skeleton, frames: int, seed: int = 0) -> np.ndarray:

@@ -106,7 +106,7 @@ def test_the_ir_does_not_load_the_front_end():
     from tests.ir.support import ROOT
 
     code = (
-        "import sys, vhdsl.ir, vhdsl.ir.mjcf\n"
+        "import sys, vhdsl.ir, vhdsl.backends.mjcf\n"
         "print(sorted(m for m in sys.modules if m.split('.')[0] in ('lark', 'pydantic') or m.startswith(('vhdsl.syntax', 'vhdsl.semantic'))))"
     )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)

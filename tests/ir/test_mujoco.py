@@ -1,12 +1,12 @@
 """FK, velocities and the whole-body COM against MuJoCo, an independent
-implementation fed the same IR (written out as MJCF by vhdsl.ir.mjcf)."""
+implementation fed the same IR (written out as MJCF by vhdsl.backends.mjcf)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from vhdsl.ir.mjcf import to_mjcf
+from vhdsl.backends.mjcf import to_mjcf
 
 from tests.ir.support import fixture_skeleton
 

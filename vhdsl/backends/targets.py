@@ -3,7 +3,8 @@
 
 A target is ``vrml97`` (``.wrl``), ``x3d`` (``.x3d``, XML encoding), ``x3dv``
 (``.x3dv``, X3D classic VRML encoding of the same HAnimHumanoid), ``gltf`` (``.gltf``,
-glTF 2.0 JSON with the buffer embedded) or ``glb`` (``.glb``, binary glTF).
+glTF 2.0 JSON with the buffer embedded), ``glb`` (``.glb``, binary glTF) or
+``mjcf`` (MuJoCo XML; no extension implies it, since ``.xml`` could be anything).
 Text targets return ``str``, binary ones ``bytes``.
 """
 
@@ -12,7 +13,7 @@ from __future__ import annotations
 from vhdsl.backends.scene import Options, display_path
 
 EXTENSIONS = {".wrl": "vrml97", ".x3d": "x3d", ".x3dv": "x3dv", ".gltf": "gltf", ".glb": "glb"}
-TARGETS = ("vrml97", "x3d", "x3dv", "gltf", "glb")
+TARGETS = ("vrml97", "x3d", "x3dv", "gltf", "glb", "mjcf")
 
 
 class SelectionError(ValueError):
@@ -63,15 +64,16 @@ def select(model, *, motion: str | None = None, all_motions: bool = False, skele
     return model.skeleton(), []
 
 
-def emit_model(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True) -> str | bytes:
-    """The text (or, for glTF, bytes) of ``model`` compiled to ``target``. Raises :class:`SelectionError`,
+def emit_model(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True, warnings: list | None = None) -> str | bytes:
+    """The text (or, for glTF, bytes) of ``model`` compiled to ``target``. Warnings
+    a back end has (MJCF: VH720) are appended to ``warnings`` when it is a list. Raises :class:`SelectionError`,
     or :class:`vhdsl.diagnostics.CompileError` when a name cannot be written."""
     from vhdsl.backends import names
 
     if target not in TARGETS:
         raise SelectionError(f"target must be one of {', '.join(TARGETS)}, not {target!r}")
     sk, motions = select(model, motion=motion, all_motions=all_motions, skeleton=skeleton)
-    if check_names and target not in ("gltf", "glb"):  # glTF names are free text
+    if check_names and target not in ("gltf", "glb", "mjcf"):  # names there are free text
         problems = names.check_names(sk, motions, prefixed=(target in ("x3d", "x3dv")))
         if problems:
             from vhdsl.diagnostics import CompileError
@@ -81,6 +83,10 @@ def emit_model(model, target: str, *, motion=None, all_motions=False, skeleton=N
     source = display_path(model.path)
     title = f"{motions[0].name} ({sk.name})" if len(motions) == 1 else sk.name
     common = dict(source=source, title=title, sources=model.sources, options=options)
+    if target == "mjcf":
+        from vhdsl.backends import mjcf
+
+        return mjcf.emit(sk, motions, warnings=warnings, **common)
     if target in ("gltf", "glb"):
         from vhdsl.backends import gltf
 

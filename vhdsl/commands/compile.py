@@ -1,4 +1,4 @@
-"""`vhc compile FILE -o OUT`: write a skeleton and its motion(s) as VRML97, X3D or glTF 2.0."""
+"""`vhc compile FILE -o OUT`: write a skeleton and its motion(s) as VRML97, X3D, glTF 2.0 or MJCF."""
 
 from __future__ import annotations
 
@@ -10,20 +10,20 @@ from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, UsageError, load_model
 def register(sub) -> None:
     p = sub.add_parser(
         "compile",
-        help="compile a file to VRML97 (.wrl), X3D/H-Anim (.x3d, .x3dv) or glTF 2.0 (.gltf, .glb)",
+        help="compile a file to VRML97 (.wrl), X3D/H-Anim (.x3d, .x3dv), glTF 2.0 (.gltf, .glb) or MuJoCo MJCF (--target mjcf)",
         description=(
-            "Compile a .vh file to a VRML97 world, an X3D HAnimHumanoid or a skinned glTF 2.0 asset. The output is "
+            "Compile a .vh file to a VRML97 world, an X3D HAnimHumanoid, a skinned glTF 2.0 asset or a MuJoCo model. The output is "
             "written atomically: on any error nothing is written and an existing OUT is left as it was."
         ),
     )
     p.add_argument("file", metavar="FILE")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file; its extension picks the target unless --target is given")
-    p.add_argument("--target", choices=["vrml97", "x3d", "x3dv", "gltf", "glb"], help="vrml97 (.wrl), x3d (.x3d, XML), x3dv (.x3dv, classic encoding), gltf (.gltf, JSON) or glb (.glb, binary glTF)")
+    p.add_argument("--target", choices=["vrml97", "x3d", "x3dv", "gltf", "glb", "mjcf"], help="vrml97 (.wrl), x3d (.x3d, XML), x3dv (.x3dv, classic encoding), gltf (.gltf, JSON), glb (.glb, binary glTF) or mjcf (MuJoCo XML; give it for a .xml)")
     which = p.add_mutually_exclusive_group()
     which.add_argument("--motion", metavar="NAME", help="the motion to write (default: the file's first motion)")
     which.add_argument("--all-motions", action="store_true", help="every motion of the skeleton (X3D: one TimeSensor each, only the first enabled; glTF: one animation each)")
     p.add_argument("--skeleton", metavar="NAME", help="the skeleton to write (default: the motion's, or the file's first)")
-    p.add_argument("--fps", type=float, metavar="F", help="sampling rate for joints whose motion a browser cannot reproduce exactly (default: 30)")
+    p.add_argument("--fps", type=float, metavar="F", help="sampling rate for joints whose motion a browser cannot reproduce exactly, and of MJCF keyframes (default: 30)")
     p.add_argument("--x3d-version", choices=["3.3", "4.0"], default=None, help="X3D version: 4.0 (HAnim 2.0, default) or 3.3 (H-Anim component)")
     p.add_argument("--bone", choices=["seed", "box", "none"], default="seed", help="segment shape: the seed paper's template bone (default), a box, or none")
     p.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
@@ -39,7 +39,7 @@ def run(args) -> int:
 
     target = args.target or target_for(args.output)
     if target is None:
-        raise UsageError(f"cannot tell the target from `{args.output}`: name it .wrl, .x3d, .x3dv, .gltf or .glb, or give --target")
+        raise UsageError(f"cannot tell the target from `{args.output}`: name it .wrl, .x3d, .x3dv, .gltf or .glb, or give --target (mjcf for MuJoCo)")
     if args.x3d_version and target not in ("x3d", "x3dv"):
         raise UsageError("--x3d-version applies to the x3d and x3dv targets only")
 
@@ -49,6 +49,7 @@ def run(args) -> int:
 
     from vhdsl.diagnostics import CompileError, diagnostic
 
+    warnings: list = []
     try:
         text = emit_model(
             model,
@@ -59,6 +60,7 @@ def run(args) -> int:
             fps=args.fps,
             bone=args.bone,
             x3d_version=args.x3d_version,
+            warnings=warnings,
         )
     except SelectionError as error:
         raise UsageError(str(error)) from None
@@ -66,6 +68,8 @@ def run(args) -> int:
         print_diagnostics(error.diagnostics, {**model.sources, **(error.sources or {})}, args.format)
         return EXIT_ERRORS
 
+    if warnings:
+        print_diagnostics(warnings, model.sources, args.format)
     from vhdsl.files import write_atomic
 
     try:

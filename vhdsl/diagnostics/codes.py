@@ -8,6 +8,8 @@ default severity and a one-line summary. Codes are grouped by hundreds:
 * ``VH2xx`` anthropometry, ``VH3xx`` kinematics (the lint rule set);
 * ``VH4xx`` motion — keys, frames, durations, limits;
 * ``VH5xx`` style;
+* ``VH7xx`` formats in and out — what a back end (or an importer) has to change or
+  cannot carry;
 * ``VH9xx`` the tool itself (I/O, internal errors).
 
 A code is never reused for another meaning once released.
@@ -71,6 +73,8 @@ _TABLE = [
     Code("VH407", "motion.frame-shape", E, "a frame row with the wrong number of values"),
     Code("VH408", "motion.incomplete-frames", E, "frames without a rate or without channels"),
     Code("VH409", "motion.empty", E, "a motion with no keys and no frames"),
+    # -- formats in and out
+    Code("VH720", "formats.inertia-raised", W, "principal moments of inertia raised so that MuJoCo accepts them"),
     # -- the tool
     Code("VH901", "io.error", E, "a file could not be read or written"),
     Code("VH902", "internal.error", E, "a bug in vhc"),

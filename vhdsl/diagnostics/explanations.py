@@ -380,6 +380,28 @@ motion idle of Humanoid { duration 1 s }
 ## Fix
 Add keys or frames, or remove the motion.
 """,
+    # ------------------------------------------------------------------ formats
+    "VH720": """
+## What it does
+Warns, when compiling to MJCF (`--target mjcf`), that a body's principal moments of
+inertia (its segments' combined inertia about their centre of mass) were not all
+positive or did not satisfy A + B ≥ C, and says what was written instead: each moment
+at least 1e-6 kg·m² per kg of the body's mass, and the smallest raised until A + B ≥ C,
+about the same principal axes.
+## Why
+MuJoCo refuses such a model. A segment whose radius of gyration about its proximal end
+is not larger than its centre-of-mass offset has a zero or negative moment about its
+centre of mass — not a rigid body.
+## Example
+`vhc compile walk.vh -o walk.xml --target mjcf` with the seed's upper arm (radius of
+gyration 0.542 of the length about the shoulder, centre of mass at 0.5506: the data
+gives it no moment about its centre of mass): moments (0, 0, 0) kg·m² are written as
+(1.96e-06, 1.96e-06, 1.96e-06).
+## Fix
+Give the segment a `gyration` at least its centre-of-mass fraction (or data from a
+table that has one), or accept the raised moments: the masses and centres of mass, and
+so the kinematics and the centre of mass, are unchanged.
+""",
     # ------------------------------------------------------------------ tool
     "VH901": """
 ## What it does

@@ -10,8 +10,9 @@ Every backend and every check reads this, never the AST. Modules, in data-flow o
   (:class:`ForwardResult`);
 * :mod:`.sampling` — step / linear / interpolating cubic spline tracks;
 * :mod:`.motion` — :class:`MotionIR` and :func:`lower_motion`;
-* :mod:`.model` — the :class:`Model` returned by :func:`vhdsl.load`;
-* :mod:`.mjcf` — the IR as MuJoCo MJCF text (used to check FK against MuJoCo).
+* :mod:`.model` — the :class:`Model` returned by :func:`vhdsl.load`.
+
+The IR written as MuJoCo MJCF is a back end (:mod:`vhdsl.backends.mjcf`).
 
 The semantics are in docs/ir.md; the API in docs/api.md.
 """

@@ -20,6 +20,7 @@ GROUP_TITLES = {
     "kinematics": "Kinematics (VH3xx)",
     "motion": "Motion (VH4xx)",
     "style": "Style (VH5xx)",
+    "formats": "Formats in and out (VH7xx)",
     "tool": "The tool (VH9xx)",
 }
 
