@@ -1,4 +1,4 @@
-"""Emit speed: a motion with 100,000 keys written as VRML97 and X3D.
+"""Emit speed: a motion with 100,000 keys written as VRML97, X3D, glTF and MJCF.
 
     python benchmarks/emit.py [--keys 100000] [--repeat 3]
 
@@ -8,7 +8,10 @@ shoulders and elbows). Every joint is a 1-DOF hinge or a translation, so all key
 exact and are written as they are: 9 interpolators × 100,000 keys. What is timed is
 the backend alone — from the loaded model (:func:`vhdsl.load`, reported separately) to
 the finished text: choosing and checking the keys against the IR, forward kinematics,
-axis-angle conversion, number formatting and template rendering. Target: >= 20 MB/s.
+axis-angle conversion, number formatting and template rendering. Target: >= 20 MB/s
+for the text targets. glTF (.gltf, .glb) and MJCF are timed beside them in the same
+run, in seconds and output size (glTF writes the same keys as float32 in a buffer;
+MJCF one keyframe per 1/30 s).
 """
 
 from __future__ import annotations
@@ -73,16 +76,17 @@ def main() -> int:
         load = time.perf_counter() - start
         print(f"load (parse, check, lower): {load:.2f} s for {args.keys} keys ({path.stat().st_size / 1e6:.1f} MB of .vh)")
         worst = float("inf")
-        for target, extra in (("vrml97", {}), ("x3d", {}), ("x3d", {"x3d_version": "3.3"})):
+        for target, extra in (("vrml97", {}), ("x3d", {}), ("x3d", {"x3d_version": "3.3"}), ("gltf", {}), ("glb", {}), ("mjcf", {})):
             best = float("inf")
             for _ in range(args.repeat):
                 model = vhdsl.load(path)  # fresh caches: nothing carried over between runs
                 start = time.perf_counter()
                 text = emit_model(model, target, **extra)
                 best = min(best, time.perf_counter() - start)
-            size = len(text.encode("utf-8"))
+            size = len(text if isinstance(text, bytes) else text.encode("utf-8"))
             rate = size / best / 1e6
-            worst = min(worst, rate)
+            if target in ("vrml97", "x3d"):
+                worst = min(worst, rate)
             label = target + (" 3.3" if extra else "")
             print(f"{label:10s} {size / 1e6:7.1f} MB in {best:.2f} s = {rate:6.1f} MB/s")
         print(f"slowest target: {worst:.1f} MB/s (target >= 20 MB/s)")

@@ -385,3 +385,39 @@ def test_blender_joint_positions_agree_with_vhc_fk(key, blender_gltf, gltf_expec
             assert set(got["joints"]) == set(want)
             worst = max(worst, max(np.linalg.norm(np.subtract(got["joints"][j], p)) for j, p in want.items()))
     assert worst <= AGREEMENT * expected["height"], f"max error {worst / expected['height']:.2e} H"
+
+
+@pytest.mark.parametrize("bone", ["none", "box"])
+def test_bone_styles_are_valid_too(bone, tmp_path):
+    """--bone none writes the joint nodes and animations only (no mesh, no skin);
+    --bone box a box per segment. Both validator-clean, both read back in three.js."""
+    source = ROOT / "examples" / "walk.vh"
+    out = tmp_path / f"walk_{bone}.glb"
+    assert vhc_main("compile", source, "-o", out, "--bone", bone)[0] == 0
+    document, _ = read_gltf(out)
+    assert ("meshes" in document, "skins" in document) == ((bone != "none"),) * 2
+    times = sample_times(1.1, True)
+    result = harness.gltf_check([{"file": out, "samples": [{"animation": "walk", "times": times}]}])[0]
+    assert (result["validator"]["numErrors"], result["validator"]["numWarnings"]) == (0, 0), result["validator"]["messages"]
+    fk = vhc_fk(source, "Humanoid", "walk", times)
+    frames = result["three"]["samples"][0]["frames"]
+    worst = max(np.linalg.norm(np.subtract(f["joints"][j], p)) for f, e in zip(frames, fk) for j, p in e.items())
+    assert worst <= AGREEMENT * vhdsl_height(source)
+
+
+def vhdsl_height(path) -> float:
+    import vhdsl
+
+    return vhdsl.load(path).skeleton().height
+
+
+def test_a_failed_compile_leaves_an_existing_output_untouched(tmp_path):
+    out = tmp_path / "walk.glb"
+    out.write_bytes(b"old")
+    source = ROOT / "examples" / "walk.vh"
+    assert vhc_main("compile", source, "-o", out, "--motion", "nope")[0] == 2
+    assert vhc_main("compile", source, "-o", out, "--x3d-version", "3.3")[0] == 2
+    bad = tmp_path / "bad.vh"
+    bad.write_text("use humanoid\nmotion m of Humanoid { duration 1 s; key 0 % { l_knee.rx = 400 deg } }\n")
+    assert vhc_main("compile", bad, "-o", out)[0] == 1
+    assert out.read_bytes() == b"old"
