@@ -320,23 +320,37 @@ def test_step_and_linear_hinge_are_exact_with_few_keys(tmp_path):
 
 
 @pytest.fixture(scope="session")
-def xite_gltf(gltf_files):
-    """X_ITE (which imports glTF into an X3D scene) on every file, one Node process."""
+def xite_gltf(gltf_files, gltf_expected):
+    """X_ITE (which imports glTF into an X3D scene) on every file, one Node process. Its
+    import turns each animation into a TimeSensor (`Timer1`, …) that it does not start:
+    the harness starts the first one at load, so the first motion plays."""
     keys = list(gltf_files)
-    return dict(zip(keys, harness.xite_sample([(gltf_files[k], [0.0]) for k in keys])))
+    entries = []
+    for key in keys:
+        path, _, motions = CASES[IDS.index(key[0])]
+        entry = {"file": gltf_files[key], "times": [0.0]}
+        if motions:
+            name, duration, loop = motions[0]
+            entry.update(times=gltf_expected[key[0]]["motions"][name][0], start={"Timer1": loop})
+        entries.append(entry)
+    return dict(zip(keys, harness.xite_sample(entries)))
 
 
 @pytest.mark.parametrize("key", KEYS, ids=KEY_IDS)
-def test_xite_loads_it_with_the_joints_at_rest(key, xite_gltf, gltf_expected):
-    """X_ITE loads every file without a warning and puts every joint node where the IR's
-    rest pose has it. (X_ITE's glTF import makes each animation a TimeSensor that it
-    does not start, so the positions it shows are the nodes' own TRS: the rest pose.)"""
+def test_xite_plays_it_like_vhc_fk(key, xite_gltf, gltf_expected):
+    """X_ITE loads every file without a warning; with no motion its joints are at the
+    rest pose, with one they follow the first motion at every sample time."""
     result = xite_gltf[key]
     assert result["loaded"], result["error"]
     assert harness.xite_problems(result) == []
     expected = gltf_expected[key[0]]
-    joints = result["frames"][0]["joints"]
-    worst = max(np.linalg.norm(np.subtract(joints[j], p)) for j, p in expected["rest"].items())
+    motions = CASES[IDS.index(key[0])][2]
+    if motions:
+        times, frames = expected["motions"][motions[0][0]]
+    else:
+        times, frames = [0.0], [expected["rest"]]
+    assert [f["time"] for f in result["frames"]] == times
+    worst = max(np.linalg.norm(np.subtract(got["joints"][j], p)) for got, want in zip(result["frames"], frames) for j, p in want.items())
     assert worst <= AGREEMENT * expected["height"], f"max error {worst / expected['height']:.2e} H"
 
 

@@ -85,6 +85,8 @@ def _normalise_entry(entry) -> dict:
     out = {"file": str(Path(file).resolve()), "times": [float(t) for t in times]}
     if names:
         out["names"] = list(names)
+    if isinstance(entry, Mapping) and entry.get("start"):
+        out["start"] = {str(k): bool(v) for k, v in entry["start"].items()}
     return out
 
 
@@ -104,7 +106,9 @@ def xite_sample(paths_and_times: PathsAndTimes, *, timeout: float | None = None,
     """Load each file in X_ITE (one Node process for all) and sample joint positions.
 
     ``paths_and_times``: iterable of ``(path, times)`` / ``(path, times, names)`` tuples or
-    ``{"file": path, "times": [...], "names": [...]}`` dicts (a bare path means times [0]).
+    ``{"file": path, "times": [...], "names": [...], "start": {sensor: loop}}`` dicts (a
+    bare path means times [0]); ``start`` starts those named TimeSensors at load with
+    that ``loop`` (X_ITE's glTF import does not start its animations' ``Timer1``, …).
 
     Returns one dict per entry, in order::
 

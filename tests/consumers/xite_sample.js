@@ -508,6 +508,16 @@ async function processOne(entry)
       }
       result.loaded = true;
 
+      // "start": {TimeSensor name: loop} starts those sensors now (≈ time 0), with that
+      // loop flag: X_ITE's glTF import makes each animation a TimeSensor ("Timer1", …)
+      // that it does not start by itself.
+      for (const [name, loop] of Object.entries(entry.start || { }))
+      {
+         const sensor = scene.getNamedNode(name);
+         sensor.loop = Boolean(loop);
+         sensor.startTime = clockSeconds;
+      }
+
       for (const [i, T] of times.entries())
          if (!Number.isFinite(T))
             throw new Error(`time #${i} is not a number: ${entry.times[i]}`);
