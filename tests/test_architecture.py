@@ -27,6 +27,7 @@ ALLOWED = {
     "rules": {"source", "diagnostics", "syntax", "semantic", "ir", "anthropometry"},
     "format": {"source", "diagnostics", "syntax", "files"},
     "pictures": {"source", "diagnostics", "ir", "files", "backends.scene"},
+    "viewer": {"source", "diagnostics", "ir", "files", "backends", "pictures"},
     "lsp": {"source", "diagnostics", "syntax", "semantic", "ir", "rules", "format", "anthropometry"},
 }
 TOP = {"cli", "commands", "__init__", "__main__"}  # the top layer may import anything

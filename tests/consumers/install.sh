@@ -2,9 +2,11 @@
 # Install everything the consumer tests (tests/consumers) need, on a fresh Debian 12
 # machine with Node.js/npm and Python already present. Idempotent: safe to run again.
 #   - Debian: view3dscene (brings tovrmlx3d) and xvfb (xvfb-run) for the Castle checks;
-#             blender (3.4, headless) with python3-numpy for its glTF importer
+#             blender (3.4, headless) with python3-numpy for its glTF importer;
+#             chromium for the `vhc view` page tests
 #   - npm:    x_ite + x_ite-node (X3D/VRML), gltf-validator + three (glTF) from the
-#             committed package-lock.json, scripts disabled
+#             committed package-lock.json, scripts disabled; vhdsl/viewer's X_ITE
+#             (vhdsl/viewer/install.sh) for `vhc view`
 #             (.npmrc ignore-scripts=true: skia-canvas's postinstall downloads a binary
 #             from outside the registries; xite_preload.js stands in for it)
 set -euo pipefail
@@ -14,14 +16,16 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 
 need_apt=0
-for exe in view3dscene tovrmlx3d xvfb-run xauth blender; do
+for exe in view3dscene tovrmlx3d xvfb-run xauth blender chromium; do
   command -v "$exe" >/dev/null 2>&1 || need_apt=1
 done
 [ -d /usr/lib/python3/dist-packages/numpy ] || need_apt=1
 if [ "$need_apt" -eq 1 ]; then
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -q
-  $SUDO apt-get install -y -q view3dscene xvfb xauth blender python3-numpy
+  # chromium: the headless browser of the `vhc view` page tests (tests/viewer), driven
+  # by Playwright for Python (the `test` extra) at /usr/bin/chromium
+  $SUDO apt-get install -y -q view3dscene xvfb xauth blender python3-numpy chromium
 fi
 
 for exe in node npm; do
@@ -31,6 +35,9 @@ done
 cd "$here"
 # npm ci (about 3 s) reinstalls exactly what package-lock.json pins.
 npm ci --ignore-scripts --no-audit --no-fund
+
+# The X_ITE copy that `vhc view` serves (vhdsl/viewer/node_modules, pinned by its lock).
+bash "$here/../../vhdsl/viewer/install.sh"
 
 # Smoke check: the tools answer.
 tovrmlx3d --version >/dev/null

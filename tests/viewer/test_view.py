@@ -1,0 +1,184 @@
+"""`vhc view` in a real browser: the page loads X_ITE from the local npm copy (and
+nothing from elsewhere), draws the figure, moves with the slider, shows the DOF curve
+from the server's JSON, and follows edits — a new pose, or the new diagnostics
+instead of a stale figure."""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import subprocess
+import sys
+import threading
+import time
+import urllib.request
+
+import numpy as np
+import pytest
+
+from tests.conftest import ROOT
+from vhdsl.cli import main
+
+WAVE = """use humanoid
+
+motion wave of Humanoid {
+  duration 2 s; loop; interpolate linear
+  key 0 %   { l_shoulder.rz = 0 deg; r_knee.rx = 0 deg }
+  key 50 %  { l_shoulder.rz = 150 deg; l_elbow.rx = -60 deg; r_knee.rx = 90 deg }
+  key 100 % { l_shoulder.rz = 0 deg; r_knee.rx = 0 deg }
+}
+"""
+
+
+def _check(path):
+    from vhdsl.cli import analyze_path, exit_for
+    from vhdsl.ir.model import Model
+
+    program, diagnostics, sources = analyze_path(path, {})
+    if program is None or exit_for(diagnostics) != 0:
+        return None, diagnostics, sources
+    return Model(program, diagnostics, sources), diagnostics, sources
+
+
+@pytest.fixture(scope="module")
+def served(tmp_path_factory):
+    """A viewer of a scratch copy of WAVE, served in this process."""
+    from vhdsl.viewer.assets import xite_dir
+    from vhdsl.viewer.server import Viewer, serve
+
+    xite = xite_dir()
+    assert xite is not None, "X_ITE for vhc view is missing: run bash vhdsl/viewer/install.sh"
+    path = tmp_path_factory.mktemp("view") / "wave.vh"
+    path.write_text(WAVE)
+    server = serve(Viewer(str(path), _check), xite, 0)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{server.server_address[1]}/", path
+    server.shutdown()
+    server.server_close()
+
+
+def _canvas_pixels(page) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(page.locator("#canvas").screenshot())).convert("RGB")).astype(int)
+
+
+def _figure_fraction(pixels) -> float:
+    """Pixels that are not the background (the most common colour)."""
+    flat = pixels.reshape(-1, 3)
+    colours, counts = np.unique(flat, axis=0, return_counts=True)
+    return float((flat != colours[counts.argmax()]).any(axis=1).mean())
+
+
+def _set_time(page, t: float) -> None:
+    page.locator("#time").fill(str(t))
+    page.wait_for_function(f"Math.abs(parseFloat(document.body.dataset.time) - {t}) < 1e-6")
+    page.wait_for_timeout(400)  # X_ITE draws the new fraction on its next frames
+
+
+def test_page_plays_scrubs_shows_curves_and_follows_edits(chromium, served, tmp_path):
+    url, path = served
+    page = chromium.new_page(viewport={"width": 1100, "height": 650})
+    elsewhere, problems = [], []
+    page.on("request", lambda r: None if r.url.startswith(url) or r.url.startswith("data:") else elsewhere.append(r.url))
+    page.on("pageerror", lambda e: problems.append(str(e)))
+    page.goto(url)
+    page.wait_for_selector("body[data-status=ready]", timeout=90_000)
+    assert page.locator("#keys span").count() == 3  # the three key times, marked on the timeline
+    assert page.locator("#diagnostics").inner_text() == "no problems"
+
+    # the figure: not blank, and it moves with the slider
+    _set_time(page, 0.0)
+    at_rest = _canvas_pixels(page)
+    page.screenshot(path=str(tmp_path / "view-0.png"))
+    assert _figure_fraction(at_rest) > 0.02 and len(np.unique(at_rest.reshape(-1, 3), axis=0)) > 20
+    _set_time(page, 1.0)
+    raised = _canvas_pixels(page)
+    page.screenshot(path=str(tmp_path / "view-1.png"))
+    assert (raised != at_rest).any(axis=-1).mean() > 0.005
+    _set_time(page, 2.0)  # a loop's end is its start
+    assert (np.abs(_canvas_pixels(page) - at_rest).max(axis=-1) > 40).mean() < 0.002
+
+    # the DOF picker: the curve drawn in the page is the server's JSON of that DOF
+    page.select_option("#dof", "r_knee.rx")
+    page.wait_for_function("document.querySelector('#curve').getContext('2d').getImageData(0, 0, 420, 220).data.some(v => v > 0)")
+    curve = json.loads(urllib.request.urlopen(url + "api/curve?dof=r_knee.rx").read())
+    assert curve["unit"] == "deg" and curve["key_values"] == pytest.approx([0.0, 90.0, 0.0])
+    assert curve["key_times"] == pytest.approx([0.0, 1.0, 2.0]) and curve["limits"] == pytest.approx([0.0, 135.0])
+    blue = page.evaluate(
+        "(() => { const d = document.querySelector('#curve').getContext('2d').getImageData(0, 0, 420, 220).data;"
+        " let n = 0; for (let i = 0; i < d.length; i += 4) if (d[i+2] > 140 && d[i] < 80) n++; return n; })()"
+    )
+    assert blue > 200  # the curve and its key points are drawn
+
+    # an edit: a new pose at the same time
+    _set_time(page, 1.0)
+    before = _canvas_pixels(page)
+    path.write_text(WAVE.replace("l_shoulder.rz = 150 deg", "l_shoulder.rz = 20 deg "))
+    page.wait_for_selector("body[data-status=ready][data-version='2']", timeout=60_000)
+    _set_time(page, 1.0)
+    after = _canvas_pixels(page)
+    page.screenshot(path=str(tmp_path / "view-edited.png"))
+    assert (after != before).any(axis=-1).mean() > 0.002
+
+    # a broken edit: the diagnostics, and no stale figure
+    path.write_text(WAVE.replace("150 deg", "150 dge"))
+    page.wait_for_selector("body[data-status=error][data-version='3']", timeout=60_000)
+    text = page.locator("#diagnostics").inner_text()
+    assert "error[VH" in text and "wave.vh:6:" in text
+    assert page.locator("#broken").is_visible() and not page.locator("#canvas").is_visible()
+    page.screenshot(path=str(tmp_path / "view-broken.png"))
+
+    # fixed again: the figure is back
+    path.write_text(WAVE)
+    page.wait_for_selector("body[data-status=ready][data-version='4']", timeout=60_000)
+    assert page.locator("#canvas").is_visible()
+    _set_time(page, 0.0)
+    assert _figure_fraction(_canvas_pixels(page)) > 0.02
+    assert elsewhere == [] and problems == []
+    page.close()
+
+
+def test_server_state_and_scene_are_the_compile(served):
+    url, path = served
+    state = json.loads(urllib.request.urlopen(url + "api/state").read())
+    assert state["ok"] and state["motion"] == "wave" and state["duration"] == 2.0 and state["loop"]
+    assert [d["name"] for d in state["dofs"]] == ["l_shoulder.rz", "l_elbow.rx", "r_knee.rx"]
+    scene = urllib.request.urlopen(url + state["scene"].lstrip("/")).read().decode()
+    from vhdsl.backends.targets import emit_model
+
+    model, _, _ = _check(str(path))
+    assert scene == emit_model(model, "x3d", motion="wave")
+    for bad in ("x_ite/../../server.py", "page/../server.py", "nothing"):
+        with pytest.raises(urllib.error.HTTPError) as error:
+            urllib.request.urlopen(url + bad)
+        assert error.value.code == 404
+
+
+def test_vhc_view_command_serves_on_loopback(tmp_path):
+    path = tmp_path / "wave.vh"
+    path.write_text(WAVE)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "vhdsl", "view", str(path), "--no-browser"],
+        stderr=subprocess.PIPE, text=True, env=dict(os.environ, PYTHONPATH=str(ROOT)),
+    )
+    try:
+        line = process.stderr.readline()
+        assert line.startswith("vhc view: http://127.0.0.1:"), line
+        url = line.split()[2]
+        state = json.loads(urllib.request.urlopen(url + "api/state", timeout=30).read())
+        assert state["ok"] and state["motion"] == "wave"
+    finally:
+        process.terminate()
+        process.wait(timeout=30)
+
+
+def test_without_xite_it_is_vh941(tmp_path, capsys, monkeypatch):
+    import vhdsl.viewer.assets as assets
+
+    monkeypatch.setattr(assets, "xite_dir", lambda: None)
+    assert main(["view", str(ROOT / "examples" / "walk.vh"), "--no-browser"]) == 2
+    err = capsys.readouterr().err
+    assert "error[VH941]" in err and "install.sh" in err
