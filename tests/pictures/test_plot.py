@@ -101,7 +101,7 @@ def test_positions_of_the_seed_leg_are_its_fig5_keys():
     of the leg at the key times are those key values in metres."""
     model = vhdsl.load(LEG)
     motion = model.motion("seed_right_leg")
-    joints = curves.resolve_joints(motion.skeleton, ["r_leg", "r_talocrural"])
+    joints = curves.resolve_joints(motion.skeleton, ["r_leg", "r_talocrural", "r_forefoot_tip"])
     figure = plot.draw(curves.position_panels(motion, joints), "leg")
     ax = _axes(figure, "r_leg")
     keys = {label: _artist(ax, f"keys:{label}").get_offsets() for label in "xyz"}
@@ -114,6 +114,10 @@ def test_positions_of_the_seed_leg_are_its_fig5_keys():
     t, z = (np.asarray(v, dtype=float) for v in _artist(ankle, "curve:z").get_data())
     fk = motion.skeleton.forward(motion.sample(times=t).values).positions[:, motion.skeleton.joint_index("r_talocrural")]
     np.testing.assert_allclose(z, fk[:, 2], atol=1e-12)
+    toe = _axes(figure, "site r_forefoot_tip")
+    t, y = (np.asarray(v, dtype=float) for v in _artist(toe, "curve:y").get_data())
+    sites = motion.skeleton.forward(motion.sample(times=t).values).site_positions[:, 0]
+    np.testing.assert_allclose(y, sites[:, 1], atol=1e-12)
 
 
 def test_long_motion_is_sampled_within_a_bound():

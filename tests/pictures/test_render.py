@@ -167,3 +167,14 @@ def test_mp4_without_ffmpeg_is_vh942(tmp_path, capsys, monkeypatch):
     out = tmp_path / "x.mp4"
     assert main(["render", str(WALK), "-o", str(out)]) == 2
     assert "error[VH942]" in capsys.readouterr().err and not out.exists()
+
+
+def test_readme_pictures_are_what_the_commands_draw(tmp_path, capsys):
+    """docs/images/{plot,render}.png are the commands' own output (docs/images/make.py)."""
+    for name, args in (
+        ("plot.png", ["plot", str(WALK), "--dof", "r_hip.rx", "--dof", "r_knee.rx"]),
+        ("render.png", ["render", str(WALK), "--frames", "4"]),
+    ):
+        out = tmp_path / name
+        assert main([*args, "-o", str(out)]) == 0
+        assert out.read_bytes() == (ROOT / "docs" / "images" / name).read_bytes(), f"run python docs/images/make.py ({name} is stale)"

@@ -17,7 +17,7 @@ import urllib.request
 import numpy as np
 import pytest
 
-from tests.conftest import ROOT
+from tests.conftest import ROOT, example_files
 from vhdsl.cli import main
 
 WAVE = """use humanoid
@@ -72,6 +72,33 @@ def _figure_fraction(pixels) -> float:
     return float((flat != colours[counts.argmax()]).any(axis=1).mean())
 
 
+# Every HAnimJoint's world position as X_ITE has it: the scene walked from its root
+# nodes through the SAI, each transform's matrix built by SFMatrix4f.setTransform
+# (X3D's T·C·R·SR·S·-SR·-C), the joint's location being its center in world space.
+JOINTS_IN_XITE = """() => {
+  const scene = X3D.getBrowser(document.querySelector('#canvas')).currentScene;
+  const out = {};
+  function visit(node, parent) {
+    if (!node) return;
+    const type = node.getNodeTypeName();
+    let world = parent;
+    if (type === 'Transform' || type === 'HAnimHumanoid' || type === 'HAnimJoint') {
+      const local = new X3D.SFMatrix4f();
+      local.setTransform(node.translation, node.rotation, node.scale, node.scaleOrientation, node.center);
+      world = local.multRight(parent);
+    }
+    if (type === 'HAnimJoint') {
+      const c = world.multVecMatrix(node.center);
+      out[node.name] = [c.x, c.y, c.z];
+    }
+    const next = type === 'HAnimHumanoid' ? node.skeleton : (node.children || []);
+    for (let i = 0; i < next.length; i++) visit(next[i], world);
+  }
+  for (let i = 0; i < scene.rootNodes.length; i++) visit(scene.rootNodes[i], new X3D.SFMatrix4f());
+  return out;
+}"""
+
+
 def _set_time(page, t: float) -> None:
     page.locator("#time").fill(str(t))
     page.wait_for_function(f"Math.abs(parseFloat(document.body.dataset.time) - {t}) < 1e-6")
@@ -98,6 +125,16 @@ def test_page_plays_scrubs_shows_curves_and_follows_edits(chromium, served, tmp_
     raised = _canvas_pixels(page)
     page.screenshot(path=str(tmp_path / "view-1.png"))
     assert (raised != at_rest).any(axis=-1).mean() > 0.005
+    # the pose X_ITE shows is vhc's own forward kinematics, at a key and between keys
+    model, _, _ = _check(str(path))
+    motion = model.motion("wave")
+    for t in (1.0, 0.37):
+        _set_time(page, t)
+        shown = page.evaluate(JOINTS_IN_XITE)
+        fk = motion.skeleton.forward(motion.sample(times=[t]).values).positions[0]
+        assert len(shown) == len(motion.skeleton.joints)
+        worst = max(np.abs(np.array(shown[n]) - fk[j]).max() for j, n in enumerate(motion.skeleton.joint_names))
+        assert worst < 1e-5, (t, worst)  # measured: 1.6e-7 m
     _set_time(page, 2.0)  # a loop's end is its start
     assert (np.abs(_canvas_pixels(page) - at_rest).max(axis=-1) > 40).mean() < 0.002
 
@@ -182,3 +219,45 @@ def test_without_xite_it_is_vh941(tmp_path, capsys, monkeypatch):
     assert main(["view", str(ROOT / "examples" / "walk.vh"), "--no-browser"]) == 2
     err = capsys.readouterr().err
     assert "error[VH941]" in err and "install.sh" in err
+
+
+@pytest.mark.parametrize("path", example_files(), ids=lambda p: p.name)
+def test_every_example_plays_in_the_page(chromium, path):
+    """Each stdlib and example file in the page: the figure is drawn, and the joints X_ITE
+    shows a third of the way through the motion are vhc's forward kinematics."""
+    from vhdsl.viewer.assets import xite_dir
+    from vhdsl.viewer.server import Viewer, serve
+
+    viewer = Viewer(str(path), _check)
+    server = serve(viewer, xite_dir(), 0)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    page = chromium.new_page(viewport={"width": 900, "height": 560})
+    problems = []
+    page.on("pageerror", lambda e: problems.append(str(e)))
+    try:
+        page.goto(f"http://127.0.0.1:{server.server_address[1]}/")
+        page.wait_for_selector("body[data-status=ready]", timeout=90_000)
+        state = viewer.current().state
+        t = round(state["duration"] / 3, 3)
+        _set_time(page, t)
+        assert _figure_fraction(_canvas_pixels(page)) > 0.002  # seed_right_leg is small: the leg alone, far from the rest pose
+        shown = page.evaluate(JOINTS_IN_XITE)
+        model, _, _ = _check(str(path))
+        if state["motion"]:
+            motion = model.motion(state["motion"])
+            skeleton, q = motion.skeleton, motion.sample(times=[t]).values
+        else:
+            skeleton = model.skeleton()
+            q = np.zeros((1, len(skeleton.dofs)))
+        fk = skeleton.forward(q).positions[0]
+        worst = max(np.abs(np.array(shown[n]) - fk[j]).max() for j, n in enumerate(skeleton.joint_names))
+        assert worst < TOLERANCE, worst
+        assert problems == []
+    finally:
+        page.close()
+        server.shutdown()
+        server.server_close()
+
+
+# measured: at most 7e-6 m (walk.vh, whose B-spline the X3D samples at 30 fps); 2e-16 at rest
+TOLERANCE = 1e-4

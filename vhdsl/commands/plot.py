@@ -24,7 +24,7 @@ def register(sub) -> None:
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="the picture: .png, .svg or .pdf")
     p.add_argument("--motion", metavar="M", help="the motion (default: the file's first)")
     which = p.add_mutually_exclusive_group()
-    which.add_argument("--joint", action="append", default=[], metavar="J", help="every DOF of joint J (repeatable); with --positions, joint J")
+    which.add_argument("--joint", action="append", default=[], metavar="J", help="every DOF of joint J (repeatable); with --positions, joint or site J")
     which.add_argument("--dof", action="append", default=[], metavar="J.D", help="the DOF J.D (repeatable)")
     p.add_argument("--positions", action="store_true", help="world x/y/z of joints instead of DOF values")
     p.add_argument("--fps", type=float, metavar="F", help="samples per second of the curve (default: 200, or a frame table's rate)")

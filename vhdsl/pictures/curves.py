@@ -85,12 +85,17 @@ def resolve_dofs(skeleton, joints=(), dofs=()) -> list[int]:
     return list(dict.fromkeys(out))
 
 
-def resolve_joints(skeleton, joints) -> list[int]:
-    out = []
-    for name in joints:
-        if name not in skeleton.joint_names:
-            raise SelectionError(_unknown("joint", name, skeleton.joint_names))
-        out.append(skeleton.joint_index(name))
+def resolve_joints(skeleton, names) -> list[int | str]:
+    """Joint indices for ``--positions --joint``; a site's name stands for the site
+    (kept as its name)."""
+    out: list[int | str] = []
+    for name in names:
+        if name in skeleton.joint_names:
+            out.append(skeleton.joint_index(name))
+        elif name in skeleton.site_names:
+            out.append(name)
+        else:
+            raise SelectionError(_unknown("joint or site", name, skeleton.joint_names + skeleton.site_names))
     return list(dict.fromkeys(out))
 
 
@@ -146,17 +151,21 @@ def dof_panels(motion, dofs: list[int], sources=None, fps: float | None = None) 
     return panels
 
 
-def position_panels(motion, joints: list[int], fps: float | None = None) -> list[Panel]:
-    """One panel per joint: its world x, y, z in metres over time, keys marked at the
-    motion's key times."""
+def position_panels(motion, joints: list[int | str], fps: float | None = None) -> list[Panel]:
+    """One panel per joint (index) or site (name): its world x, y, z in metres over
+    time, keys marked at the motion's key times."""
+    skeleton = motion.skeleton
     t = sample_times(motion, fps)
-    positions = motion.skeleton.forward(motion.sample(times=t).values, rotations=False).positions  # (N, J, 3)
+    result = skeleton.forward(motion.sample(times=t).values, rotations=any(isinstance(j, str) for j in joints))
     key_t = motion.key_times() if motion.keys is not None else np.zeros(0)
     at_keys = np.searchsorted(t, key_t)  # keys are among the sample times
     panels = []
     for j in joints:
-        xyz = positions[:, j, :]
-        panels.append(Panel(motion.skeleton.joint_names[j], "m", t, xyz, ("x", "y", "z"), key_t, xyz[at_keys], None, np.zeros(len(t), dtype=bool)))
+        if isinstance(j, str):
+            xyz, title = result.site_positions[:, skeleton.site_names.index(j), :], f"site {j}"
+        else:
+            xyz, title = result.positions[:, j, :], skeleton.joint_names[j]
+        panels.append(Panel(title, "m", t, xyz, ("x", "y", "z"), key_t, xyz[at_keys], None, np.zeros(len(t), dtype=bool)))
     return panels
 
 
