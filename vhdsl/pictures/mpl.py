@@ -51,9 +51,15 @@ def pyplot():
 
 
 def save(figure, path: str, fmt: str) -> bytes:
-    """The figure's bytes in ``fmt`` (png | svg | pdf), deterministic."""
+    """The figure's bytes in ``fmt`` (png | svg | pdf), deterministic; the figure is
+    closed afterwards (pyplot keeps every open figure alive)."""
     import io
 
+    import matplotlib.pyplot as plt
+
     buffer = io.BytesIO()
-    figure.savefig(buffer, format=fmt, dpi=DPI, metadata=METADATA[fmt])
+    try:
+        figure.savefig(buffer, format=fmt, dpi=DPI, metadata=METADATA[fmt])
+    finally:
+        plt.close(figure)
     return buffer.getvalue()
