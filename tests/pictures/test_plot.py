@@ -178,3 +178,17 @@ def test_without_matplotlib_it_says_how_to_install_it(tmp_path):
     assert result.returncode == 2
     assert "error[VH940]" in result.stderr and 'pip install "vhdsl[plot]"' in result.stderr
     assert "Traceback" not in result.stderr and not out.exists()
+
+
+@pytest.mark.parametrize(
+    "name,args",
+    [("walk-knee.svg", [str(WALK), "--dof", "r_knee.rx"]), ("seed_right_leg-positions.svg", [str(LEG), "--positions"])],
+    ids=["walk-knee", "seed-positions"],
+)
+def test_svg_goldens(name, args, tmp_path, update_golden, capsys):
+    out = tmp_path / name
+    assert main(["plot", *args, "-o", str(out)]) == 0
+    golden = ROOT / "tests" / "pictures" / "golden" / name
+    if update_golden:
+        golden.write_bytes(out.read_bytes())
+    assert out.read_bytes() == golden.read_bytes(), f"{name} changed: look at it, then run pytest --update-golden"
