@@ -102,7 +102,10 @@ JOINTS_IN_XITE = """() => {
 def _set_time(page, t: float) -> None:
     page.locator("#time").fill(str(t))
     page.wait_for_function(f"Math.abs(parseFloat(document.body.dataset.time) - {t}) < 1e-6")
-    page.wait_for_timeout(400)  # X_ITE draws the new fraction on its next frames
+    # X_ITE applies the new fraction and draws on its next animation frames: wait for
+    # three of them, then a little more for a loaded machine.
+    page.evaluate("new Promise(done => requestAnimationFrame(() => requestAnimationFrame(() => requestAnimationFrame(done))))")
+    page.wait_for_timeout(200)
 
 
 def test_page_plays_scrubs_shows_curves_and_follows_edits(chromium, served, tmp_path):
