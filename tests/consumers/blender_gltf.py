@@ -16,7 +16,8 @@ its Z-up (x, −z, y), and this script turns them back. A joint is a bone of the
 imported armature (the world position of its head) or, when the file has no skin, an
 object of that name. Each glTF animation becomes an NLA track of that name holding one
 action per object; to play one, its strips' actions are made the active actions and
-the NLA is switched off. Blender puts a key at frame = t × scene fps (the importer
+the NLA is switched off, from the rest pose (a bone the action does not animate
+would keep the pose the previous one left). Blender puts a key at frame = t × scene fps (the importer
 sets no offset), so a time t is frame t × fps, with the fraction as a subframe.
 
 Debian's Blender 3.4 quirk: its glTF importer uses ``numpy.bool``, which numpy ≥ 1.24
@@ -70,10 +71,9 @@ def _tracks():
 
 
 def _play(tracks, name):
-    for obj in bpy.data.objects:
-        if obj.animation_data is not None:
-            obj.animation_data.action = None
-            obj.animation_data.use_nla = False
+    # A property the new action does not animate keeps whatever the last one left in
+    # it: start every animation from the rest pose.
+    _reset_pose()
     for obj, action in tracks.get(name, []):
         obj.animation_data.action = action
 
