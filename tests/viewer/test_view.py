@@ -264,3 +264,25 @@ def test_every_example_plays_in_the_page(chromium, path):
 
 # measured: at most 7e-6 m (walk.vh, whose B-spline the X3D samples at 30 fps); 2e-16 at rest
 TOLERANCE = 1e-4
+
+
+def test_an_edit_to_a_used_module_reloads_too(tmp_path):
+    """The server watches every file the check read: here the skeleton's own module."""
+    from vhdsl.viewer.server import Viewer
+
+    (tmp_path / "arm.vh").write_text("skeleton Arm {\n  joint shoulder root { dof rz [-90 deg, 90 deg]; segment upper { length 0.3 m; direction (1, 0, 0) } }\n}\n")
+    main_file = tmp_path / "main.vh"
+    main_file.write_text('use "./arm.vh"\nmotion lift of Arm { duration 1 s; key 0 s { shoulder.rz = 0 deg } key 1 s { shoulder.rz = 80 deg } }\n')
+    viewer = Viewer(str(main_file), _check)
+    assert viewer.current().state["ok"] and viewer.current().state["version"] == 1
+    assert viewer.current().state["version"] == 1  # nothing changed: no new check
+    (tmp_path / "arm.vh").write_text("skeleton Arm {\n  joint shoulder root { dof rz [-45 deg, 45 deg]; segment upper { length 0.3 m; direction (1, 0, 0) } }\n}\n")
+    state = viewer.current().state
+    assert state["version"] == 2 and not state["ok"]
+    assert "error[VH404]" in state["diagnostics"]  # 80 deg is now outside the limits
+    assert viewer.curve("shoulder.rz") is None  # no stale curve either
+
+
+def test_a_misspelt_motion_is_a_usage_error(capsys):
+    assert main(["view", str(ROOT / "examples" / "walk.vh"), "--motion", "wlak", "--no-browser"]) == 2
+    assert "no motion `wlak`" in capsys.readouterr().err

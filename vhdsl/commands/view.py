@@ -62,6 +62,11 @@ def run(args) -> int:
         return Model(program, diagnostics, sources), diagnostics, sources
 
     viewer = Viewer(args.file, check, args.motion)
+    first = viewer.current().state
+    # A misspelt --motion is the command line's fault, not the file's: say so and stop.
+    marker = f"vhc view: no motion `{args.motion}`"
+    if args.motion is not None and not first["ok"] and marker in first["diagnostics"]:
+        raise UsageError(first["diagnostics"][first["diagnostics"].index(marker) + len("vhc view: ") :].strip())
     try:
         server = serve(viewer, xite, args.port)
     except OSError as error:
