@@ -12,10 +12,13 @@
 // Web3D HAnim 2.0 LOA-1 example DiamondManLOA1.x3d (ISO/IEC 19774 Annex A,
 // BodyDimensionsAndLOAs) uses the same centres. Joint names are those of
 // ISO/IEC 19774-1:2019 (H-Anim 2.0): HumanoidRoot -> humanoid_root, l_ankle ->
-// l_talocrural, l_wrist -> l_radiocarpal. The foot joint keeps the 1.1 name l_midtarsal
-// (the 19774 LOA-1 example files label the same centre l_metatarsophalangeal_2).
-// Segment names: l_thigh, l_calf, l_talus, l_middistal, l5, skull, l_upperarm,
-// l_forearm, l_carpal (the hand); humanoid_root and sacroiliac carry no segment here
+// l_talocrural, l_wrist -> l_radiocarpal, and the foot joint l_midtarsal ->
+// l_metatarsophalangeal_2 (the toe break at the ball of the foot; its segment
+// l_middistal -> l_tarsal_proximal_phalanx_2), so that this skeleton, which claims
+// LOA 1 (X3D 4.0 `loa='1'`), is LOA-1 by the 2.0 list; `--x3d-version 3.3` writes the
+// 1.1 / 19774:2006 names back (vhdsl/hanim/names.json).
+// Segment names: l_thigh, l_calf, l_talus, l_tarsal_proximal_phalanx_2, l5, skull,
+// l_upperarm, l_forearm, l_carpal (the hand); humanoid_root and sacroiliac carry no segment here
 // (their bones, sacrum and pelvis, have no single distal end in this tree).
 //
 // The table gives absolute centres (metres, standing figure, nominal height 1.7504 m =
@@ -36,7 +39,7 @@
 // rz > 0 abducts the left hip but adducts the right one.
 //
 // Tree (H-Anim 1.1 LOA 1): humanoid_root -> sacroiliac -> l_/r_hip -> knee ->
-// talocrural -> midtarsal; humanoid_root -> vl5 -> skullbase; vl5 -> l_/r_shoulder ->
+// talocrural -> metatarsophalangeal_2; humanoid_root -> vl5 -> skullbase; vl5 -> l_/r_shoulder ->
 // elbow -> radiocarpal.
 
 skeleton HAnimLOA1 {
@@ -79,10 +82,10 @@ skeleton HAnimLOA1 {
         }
     }
 
-    joint l_midtarsal of l_talocrural {  // centre 0.1086 0.0001 0.0368
+    joint l_metatarsophalangeal_2 of l_talocrural {  // centre 0.1086 0.0001 0.0368
         at (-0.0015, -0.0655, 0.1104) m
         dof rx, ry, rz
-        segment l_middistal {
+        segment l_tarsal_proximal_phalanx_2 {
             length 0.1140 m
             direction (0.235077, 0.013157, 0.971888)
             site l_forefoot_tip at end
@@ -116,10 +119,10 @@ skeleton HAnimLOA1 {
         }
     }
 
-    joint r_midtarsal of r_talocrural {  // centre -0.0801 0 0.0368
+    joint r_metatarsophalangeal_2 of r_talocrural {  // centre -0.0801 0 0.0368
         at (0, -0.0712, 0.1134) m
         dof rx, ry, rz
-        segment r_middistal {
+        segment r_tarsal_proximal_phalanx_2 {
             length 0.1132 m
             direction (-0.213832, 0.200578, 0.956057)
             site r_forefoot_tip at end

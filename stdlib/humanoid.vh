@@ -38,9 +38,9 @@
 //
 // 2. Which of LOA-1's 18 joints is left out, and why
 //   H-Anim LOA-1 has 18 joints: humanoid_root, sacroiliac, l_/r_hip, l_/r_knee,
-//   l_/r_talocrural, l_/r_midtarsal, vl5, skullbase, l_/r_shoulder, l_/r_elbow,
+//   l_/r_talocrural, l_/r_metatarsophalangeal_2, vl5, skullbase, l_/r_shoulder, l_/r_elbow,
 //   l_/r_radiocarpal (H-Anim 1.1 Appendix A "Level of Articulation One"; 1.1 names
-//   l_ankle / l_wrist). The seed roots its tree at ONE waist joint, "Pelvis", that both
+//   l_ankle / l_midtarsal / l_wrist). The seed roots its tree at ONE waist joint, "Pelvis", that both
 //   translates the body and carries the hips; LOA-1 spends two joints on that place
 //   (humanoid_root carries vl5 and sacroiliac, sacroiliac carries the hips). Merging them
 //   gives 17. The merged joint keeps the name humanoid_root — the joint every H-Anim
@@ -48,11 +48,11 @@
 //   sacroiliac (its pelvis-tilt role is taken by humanoid_root.rx/rz). No other LOA-1
 //   joint could go: all others are paired (dropping one would break symmetry) or are the
 //   only spine/neck joint.
-//   About l_midtarsal: H-Anim 1.1 calls the LOA-1 foot joint l_midtarsal (segments
-//   l_hindfoot / l_middistal) and puts its centre at the ball of the foot, ~11 cm in
-//   front of the ankle at floor level; the 19774 LOA-1 example files name the same centre
-//   l_metatarsophalangeal_2. We keep the name l_midtarsal (still an H-Anim 2.0 joint) but
-//   give it the range of a toe break (metatarsophalangeal joint), which is what it does.
+//   About l_midtarsal: the LOA-1 foot joint at the ball of the foot, ~11 cm before the
+//   ankle at floor level; HAnim 2.0 names it l_metatarsophalangeal_2, 1.1 and 19774:2006
+//   (X3D 3.3) l_midtarsal. Humanoid claims no LOA (`profile seed`, X3D loa -1), so it keeps
+//   the short name its motions use; HAnimLOA1, which claims LOA 1, has the 2.0 name. It
+//   gets the range of a toe break (metatarsophalangeal joint), which is what it does.
 //
 // 3. Geometry (standing rest pose, H = height)
 //   Straight chains use `at end`, so the seed's Table 1 distances hold exactly:

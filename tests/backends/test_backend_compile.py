@@ -190,7 +190,62 @@ def test_x3d_33_uses_the_h_anim_component(tmp_path, compile_ok):
     root = ET.parse(out).getroot()
     assert root.get("version") == "3.3" and root.find("head/component").get("name") == "H-Anim"
     humanoid = root.find(".//HAnimHumanoid")
-    assert humanoid.get("version") == "1.0" and humanoid.get("loa") is None
+    # X3D 3.3 gives ISO/IEC 19774:2006 the HAnimHumanoid version "2.0" (its schema has no other)
+    assert humanoid.get("version") == "2.0" and humanoid.get("loa") is None
+    joints = {e.get("DEF"): e for e in humanoid.iter("HAnimJoint") if e.get("DEF")}
+    # 2.0 names become 2006 names; shared names stay; the .vh name is kept as metadata
+    assert joints["hanim_humanoid_root"].get("name") == "HumanoidRoot"
+    assert joints["hanim_l_talocrural"].get("name") == "l_ankle"
+    assert joints["hanim_r_radiocarpal"].get("name") == "r_wrist"
+    assert joints["hanim_l_midtarsal"].get("name") == "l_midtarsal"
+    assert joints["hanim_l_knee"].get("name") == "l_knee" and joints["hanim_l_knee"].find("MetadataString") is None
+    meta = joints["hanim_l_talocrural"].find("MetadataString")
+    assert (meta.get("containerField"), meta.get("name"), meta.get("value")) == ("metadata", "vhdsl_name", '"l_talocrural"')
+    segments = {e.get("DEF"): e.get("name") for e in humanoid.iter("HAnimSegment") if e.get("DEF")}
+    assert segments["hanim_l_talus"] == "l_hindfoot" and segments["hanim_l_carpal"] == "l_hand"
+    assert segments["hanim_l_thigh"] == "l_thigh"
+
+
+def test_x3d_33_writes_no_name_2006_lacks_and_says_so_once(tmp_path):
+    """small.vh's joints (base, l_arm, ...) are not H-Anim names: no `name`, the .vh
+    name as metadata, and one note (VH740) on stderr; the output is still written."""
+    import xml.etree.ElementTree as ET
+
+    from tests.backends.conftest import vhc
+
+    out = tmp_path / "small.x3d"
+    result = vhc("compile", FIXTURES / "small.vh", "-o", out, "--x3d-version", "3.3")
+    assert result.returncode == 0, result.stderr
+    assert result.stderr.count("note[VH740]") == 1 and "`base`, `body`, `l_arm`" in result.stderr
+    joints = list(ET.parse(out).getroot().iter("HAnimJoint"))
+    assert [j.get("name") for j in joints if j.get("DEF")] == [None] * 5
+    assert [j.find("MetadataString").get("value") for j in joints if j.get("DEF")] == ['"base"', '"l_arm"', '"l_hand"', '"r_arm"', '"r_hand"']
+    four = tmp_path / "small40.x3d"
+    result = vhc("compile", FIXTURES / "small.vh", "-o", four)
+    assert result.returncode == 0 and "VH740" not in result.stderr
+    assert "MetadataString" not in four.read_text()
+
+
+def test_hanim_loa1_is_loa1_by_the_2_0_names(tmp_path, compile_ok):
+    """stdlib HAnimLOA1 claims LOA 1: its 4.0 output names exactly the 18 LOA-1 joints
+    of HAnim 2.0 (foot: l_metatarsophalangeal_2), and its 3.3 output the 2006 names."""
+    import xml.etree.ElementTree as ET
+
+    loa1 = [
+        "humanoid_root", "sacroiliac", "l_hip", "l_knee", "l_talocrural", "l_metatarsophalangeal_2",
+        "r_hip", "r_knee", "r_talocrural", "r_metatarsophalangeal_2", "vl5", "skullbase",
+        "l_shoulder", "l_elbow", "l_radiocarpal", "r_shoulder", "r_elbow", "r_radiocarpal",
+    ]
+    out = tmp_path / "loa1.x3d"
+    compile_ok(ROOT / "stdlib" / "hanim_loa1.vh", "-o", out)
+    humanoid = ET.parse(out).getroot().find(".//HAnimHumanoid")
+    assert humanoid.get("loa") == "1"
+    assert sorted(j.get("name") for j in humanoid.iter("HAnimJoint") if j.get("DEF")) == sorted(loa1)
+    assert "l_tarsal_proximal_phalanx_2" in {s.get("name") for s in humanoid.iter("HAnimSegment")}
+    old = tmp_path / "loa1_33.x3d"
+    compile_ok(ROOT / "stdlib" / "hanim_loa1.vh", "-o", old, "--x3d-version", "3.3")
+    names = {j.get("name") for j in ET.parse(old).getroot().iter("HAnimJoint") if j.get("DEF")}
+    assert {"HumanoidRoot", "l_ankle", "l_midtarsal", "r_wrist", "vl5"} <= names and len(names) == 18
 
 
 def test_hanim_loa1_profile_sets_loa(tmp_path, compile_ok):

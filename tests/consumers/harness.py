@@ -39,6 +39,7 @@ __all__ = [
     "xite_sample_one",
     "xite_problems",
     "tovrmlx3d_check",
+    "xsd_validate",
     "view3dscene_screenshot",
     "png_info",
     "gltf_check",
@@ -120,8 +121,8 @@ def xite_sample(paths_and_times: PathsAndTimes, *, timeout: float | None = None,
                      "joints": {"key": [x, y, z], ...},
                      "timesensors": {"DEF": fraction_changed, ...}}, ...]}   # requested order
 
-    Joint keys: HAnimJoint ``name`` (world position of its ``center``; also H-Anim 1.1
-    PROTO ``Joint`` instances), and the DEF name of every DEF'd ``Transform`` (world
+    Joint keys: HAnimJoint ``name``, or its DEF name when it has none (world position of
+    its ``center``; also H-Anim 1.1 PROTO ``Joint`` instances), and the DEF name of every DEF'd ``Transform`` (world
     position of its local origin). ``names`` restricts the keys (a missing one is a note).
     """
     entries = [_normalise_entry(e) for e in paths_and_times]
@@ -193,6 +194,43 @@ def tovrmlx3d_check(path, *, timeout: float = 60.0) -> list[str]:
         rest = [line.rstrip() for line in proc.stderr.splitlines() if line.strip()]
         lines = [f"Error: tovrmlx3d exited {proc.returncode}"] + rest
     return lines
+
+
+# --------------------------------------------------------------------------------------
+# libxml2's xmllint: X3D XML against the X3D XML Schema of its version
+
+SCHEMAS = HERE.parent / "backends" / "schemas"
+# x3d-4.0.xsd imports the XML-Signature schema from w3.org; offline, xmllint skips it
+# (the signature is optional and unused) and says so on every run.
+_SKIPPED_IMPORT = ("xmldsig-core-schema.xsd", "Skipping the import")
+
+
+def xsd_validate(paths: Sequence, version: str, *, timeout: float = 300.0) -> dict[str, list[str]]:
+    """Validate every X3D XML file in ``paths`` against the X3D ``version`` ("3.3" or
+    "4.0") XML Schema in tests/backends/schemas, in ONE ``xmllint --noout --nonet
+    --schema`` process (parsing the schema costs seconds). Returns {str(path): problems}:
+    every message xmllint printed about that file, empty when it validates."""
+    exe = _which("xmllint")
+    schema = SCHEMAS / f"x3d-{version}.xsd"
+    files = [str(Path(p)) for p in paths]
+    proc = subprocess.run([exe, "--noout", "--nonet", "--schema", str(schema), *files], capture_output=True,
+                          text=True, timeout=timeout, stdin=subprocess.DEVNULL, errors="replace")
+    out: dict[str, list[str]] = {f: [] for f in files}
+    validated = set()
+    for line in proc.stderr.splitlines():
+        if not line.strip() or all(s in line for s in _SKIPPED_IMPORT) or "xmldsig-core" in line:
+            continue
+        if line.endswith(" validates") and line[: -len(" validates")] in out:
+            validated.add(line[: -len(" validates")])
+            continue
+        owner = next((f for f in files if line.startswith(f + ":") or line.startswith(f + " ")), None)
+        if owner is None:
+            raise ConsumerToolError(f"xmllint: {line}")
+        out[owner].append(line)
+    for f in files:
+        if f not in validated and not out[f]:
+            out[f].append(f"{f}: xmllint did not say that it validates (exit {proc.returncode})")
+    return out
 
 
 # --------------------------------------------------------------------------------------

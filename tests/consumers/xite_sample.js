@@ -16,7 +16,8 @@
 //                "timesensors": {"DEF name": fraction_changed, ...}}, ...]}
 //
 // Joints: (a) every HAnimJoint node (and every instance of an H-Anim 1.1 style PROTO named
-// "Joint"), keyed by its `name` field, at the world position of its `center`; (b) every Transform (or PROTO instance whose first body node is a
+// "Joint"), keyed by its `name` field (by its DEF name when it has no name), at the world
+// position of its `center`; (b) every Transform (or PROTO instance whose first body node is a
 // Transform) with a DEF name in the file's own scene, keyed by its DEF name, at the world
 // position of its local origin. World matrix = product of getMatrix() of every transform
 // node on the path from the root (X_ITE's row-vector convention: p_world = p * M_leaf *
@@ -262,11 +263,13 @@ function collectJoints(scene, wantNames, notes)
                          isType(node, X3DConstants.X3DTransformMatrix3DNode) && hasField(outerNode, "name");
       if (isType(node, X3DConstants.HAnimJoint) || protoJoint)
       {
-         const name = outerNode.getField("name").getValue();
+         // A joint without a name (X3D 3.3 allows only the 19774:2006 names) is keyed
+         // by its DEF name.
+         const name = outerNode.getField("name").getValue() || outerNode.getName();
          const c = node.getField("center").getValue();
          const pos = transformPoint(world, [c.x, c.y, c.z]);
          if (!name)
-            notes.push(`HAnimJoint without a name (DEF ${outerNode.getName() || "-"}) ignored`);
+            notes.push(`HAnimJoint without a name or DEF ignored`);
          else if (hanim.has(name))
             notes.push(`HAnimJoint name '${name}' occurs more than once; first occurrence reported`);
          else

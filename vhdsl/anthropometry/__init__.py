@@ -46,7 +46,7 @@ SEGMENT_KINDS: dict[str, str] = {
     "thigh": "thigh", "femur": "thigh", "upperleg": "thigh", "upper_leg": "thigh",
     "calf": "shank", "shank": "shank", "shin": "shank", "lowerleg": "shank", "lower_leg": "shank", "tibia": "shank", "leg": "shank",
     "talus": "foot", "hindfoot": "foot", "foot": "foot",
-    "middistal": "toes", "forefoot": "toes", "toes": "toes", "toe": "toes",
+    "tarsal_proximal_phalanx_2": "toes", "middistal": "toes", "forefoot": "toes", "toes": "toes", "toe": "toes",
     # arms
     "upperarm": "upper_arm", "upper_arm": "upper_arm", "humerus": "upper_arm",
     "forearm": "forearm", "lowerarm": "forearm", "lower_arm": "forearm",

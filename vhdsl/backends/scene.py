@@ -214,10 +214,16 @@ __all__ = [
 @dataclass(frozen=True)
 class Options:
     """What a compile may choose: ``bone`` style (:data:`BONE_STYLES`), ``fps`` for
-    sampled joints (None: :data:`~vhdsl.backends.animation.DEFAULT_FPS`)."""
+    sampled joints (None: :data:`~vhdsl.backends.animation.DEFAULT_FPS`),
+    ``animation`` how X3D writes motions (:data:`ANIMATIONS`: TimeSensor +
+    interpolators, or HAnimMotion nodes)."""
 
     bone: str = "seed"
     fps: float | None = None
+    animation: str = "interpolators"
+
+
+ANIMATIONS = ("interpolators", "hanim-motion")
 
 
 def bone_shape(style: str) -> tuple[np.ndarray, list[tuple[int, ...]]] | None:
@@ -412,7 +418,8 @@ class World:
 def build_world(skeleton, motion_irs, *, sources=None, options: Options = Options()) -> World:
     """The :class:`World` of ``skeleton`` and its motions."""
     fmt = Format(skeleton.height)
-    keys = [animate(m, options.fps) for m in motion_irs]
+    # HAnimMotion output samples frames itself (hanim_motion.py): no interpolator keys.
+    keys = [animate(m, options.fps) for m in motion_irs] if options.animation == "interpolators" else []
     moving = [skeleton.forward(m.sample(fps=FRAMING_FPS).values).positions for m in motion_irs if m.duration > 0]
     views = frame_views(figure_points(skeleton, np.concatenate([p.reshape(-1, 3) for p in moving]) if moving else None))
     segments_of: dict[int, list] = {}

@@ -64,10 +64,11 @@ def select(model, *, motion: str | None = None, all_motions: bool = False, skele
     return model.skeleton(), []
 
 
-def emit_model(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True, warnings: list | None = None) -> str | bytes:
-    """The text (or, for glTF, bytes) of ``model`` compiled to ``target``. Warnings
-    a back end has (MJCF: VH720) are appended to ``warnings`` when it is a list. Raises :class:`SelectionError`,
-    or :class:`vhdsl.diagnostics.CompileError` when a name cannot be written."""
+def emit_model(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True, warnings: list | None = None, animation: str = "interpolators") -> str | bytes:
+    """The text (or, for glTF, bytes) of ``model`` compiled to ``target``. Warnings and
+    notes a back end has (MJCF: VH720; X3D 3.3: VH740) are appended to ``warnings`` when
+    it is a list. Raises :class:`SelectionError`, or
+    :class:`vhdsl.diagnostics.CompileError` when a name cannot be written."""
     from vhdsl.backends import names
 
     if target not in TARGETS:
@@ -79,7 +80,9 @@ def emit_model(model, target: str, *, motion=None, all_motions=False, skeleton=N
             from vhdsl.diagnostics import CompileError
 
             raise CompileError(problems, model.sources)
-    options = Options(bone=bone, fps=fps)
+    options = Options(bone=bone, fps=fps, animation=animation)
+    if animation != "interpolators" and target not in ("x3d", "x3dv"):
+        raise SelectionError(f"--animation {animation} writes HAnimMotion, an X3D 4.0 node: it applies to the x3d and x3dv targets only")
     source = display_path(model.path)
     title = f"{motions[0].name} ({sk.name})" if len(motions) == 1 else sk.name
     common = dict(source=source, title=title, sources=model.sources, options=options)
@@ -98,9 +101,11 @@ def emit_model(model, target: str, *, motion=None, all_motions=False, skeleton=N
     from vhdsl.backends import x3d
 
     version = x3d_version or x3d.DEFAULT_VERSION
+    if animation == "hanim-motion" and version != "4.0":
+        raise SelectionError("--animation hanim-motion writes HAnimMotion, an X3D 4.0 node: it needs --x3d-version 4.0 (the default)")
     if target == "x3dv":
-        return x3d.emit_classic(sk, motions, version=version, **common)
-    return x3d.emit(sk, motions, version=version, **common)
+        return x3d.emit_classic(sk, motions, version=version, notes=warnings, **common)
+    return x3d.emit(sk, motions, version=version, notes=warnings, **common)
 
 
 __all__ = ["EXTENSIONS", "SelectionError", "TARGETS", "emit_model", "select", "target_for"]

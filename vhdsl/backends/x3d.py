@@ -2,8 +2,17 @@
 
 ``version`` "4.0" (default) writes X3D 4.0 with the HAnim 2.0 component
 (``<component name='HAnim'>``, HAnimHumanoid ``version='2.0'`` and ``loa``); "3.3"
-writes X3D 3.3 with the H-Anim 1.0-era component (``name='H-Anim'``,
-``version='1.0'``, no ``loa``, which 3.3 does not have).
+writes X3D 3.3 with its H-Anim component, ISO/IEC 19774:2006 (``name='H-Anim'``,
+HAnimHumanoid ``version='2.0'`` — the value 3.3 gives that standard —, no ``loa``).
+
+**Names** (:func:`hanim_name`). X3D 3.3's schema allows only the 19774:2006 joint and
+segment names (``HumanoidRoot``, ``l_ankle``, ``l_wrist``, …): a joint or segment is
+written with the 2006 name of its .vh name (:mod:`vhdsl.hanim`), and one that 2006 does
+not have gets no ``name`` at all (its DEF still identifies it). X3D 4.0 writes the .vh
+name, except that a humanoid claiming an LOA writes the 2.0 name of a 2006 alias
+(``l_midtarsal`` -> ``l_metatarsophalangeal_2``), so that an LOA claim holds by the
+2.0 list. Whenever the written name is not the .vh name, a ``MetadataString`` named
+``vhdsl_name`` keeps the .vh name.
 
 Mapping (docs/backends.md, "H-Anim"):
 
@@ -33,15 +42,17 @@ import math
 
 import numpy as np
 
+from vhdsl import hanim
 from vhdsl.backends import names, numbers
 from vhdsl.backends.animation import hanim_fields, rest_frames
 from vhdsl.backends.scene import Options, bone_rotation, bone_scale, build_world, mfstring, motion_contexts, world_context
 from vhdsl.backends.templating import render
 
 VERSIONS = {
-    "3.3": {"version": "3.3", "component": "H-Anim", "hanim_version": "1.0", "has_loa": False},
-    "4.0": {"version": "4.0", "component": "HAnim", "hanim_version": "2.0", "has_loa": True},
+    "3.3": {"version": "3.3", "component": "H-Anim", "hanim_version": "2.0", "has_loa": False, "names": "2006"},
+    "4.0": {"version": "4.0", "component": "HAnim", "hanim_version": "2.0", "has_loa": True, "names": "2.0"},
 }
+METADATA_NAME = "vhdsl_name"  # the MetadataString that keeps a .vh name the output changed
 DEFAULT_VERSION = "4.0"
 LOA_PROFILES = {"hanim_loa1": 1, "hanim_loa2": 2, "hanim_loa3": 3, "hanim_loa4": 4, "hanim_loa0": 0}
 
@@ -69,8 +80,32 @@ def joint_limits(skeleton, joint) -> tuple[np.ndarray, np.ndarray] | None:
     return (lower, upper) if limited else None
 
 
-def build(skeleton, motion_irs, *, source: str, title: str, sources=None, options: Options = Options(), version: str = DEFAULT_VERSION, enabled_first=True) -> dict:
-    """The template context for ``skeleton`` and its motions, X3D ``version``."""
+def hanim_name(kind: str, name: str, version: str, *, claims_loa: bool = False) -> str | None:
+    """The ``name`` field X3D ``version`` gets for the ``kind`` ("joint" or "segment")
+    whose .vh name is ``name``; None means write no ``name`` (see the module docstring)."""
+    if VERSIONS[version]["names"] == "2006":
+        return hanim.name_2006(kind, name)
+    if claims_loa:
+        return hanim.name_2_0(kind, name) or name
+    return name
+
+
+def unnamed_note(skeleton, unnamed: list[str]):
+    """The note (VH740) that X3D 3.3 output names none of ``unnamed`` (.vh names)."""
+    from vhdsl.diagnostics import diagnostic
+
+    shown = ", ".join(f"`{n}`" for n in unnamed[:6]) + (f" and {len(unnamed) - 6} more" if len(unnamed) > 6 else "")
+    return diagnostic(
+        "VH740",
+        f"X3D 3.3 (ISO/IEC 19774:2006) has no name for {len(unnamed)} joint(s)/segment(s) of `{skeleton.name}`: {shown}",
+        skeleton.span,
+        help=f"they are written without `name` (the 3.3 schema allows only the standard's names), each with a MetadataString `{METADATA_NAME}` keeping its .vh name; X3D 4.0 (the default) keeps every name",
+    )
+
+
+def build(skeleton, motion_irs, *, source: str, title: str, sources=None, options: Options = Options(), version: str = DEFAULT_VERSION, enabled_first=True, notes: list | None = None) -> dict:
+    """The template context for ``skeleton`` and its motions, X3D ``version``; what
+    the output cannot carry is appended to ``notes`` (diagnostics) when given."""
     if version not in VERSIONS:
         raise ValueError(f"X3D version must be one of {', '.join(VERSIONS)}, not {version!r}")
     spec = VERSIONS[version]
@@ -78,10 +113,27 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
     fmt, where, bone = world.fmt, world.where, world.bone
     Q, c = rest_frames(skeleton)
     order = {"joints": [], "segments": [], "sites": []}
+    claims_loa = spec["has_loa"] and LOA_PROFILES.get(skeleton.profile or "", -1) >= 0
+    written: set[str] = set()  # names already written: one H-Anim name, one element
+    unnamed: list[str] = []
+    joint_names: dict[int, str | None] = {}  # joint index -> its HAnimJoint name
+
+    def field_name(kind: str, vh_name: str) -> tuple[str | None, str | None]:
+        """(the ``name`` to write or None, the .vh name for metadata or None)."""
+        name = hanim_name(kind, vh_name, version, claims_loa=claims_loa)
+        if name is not None and (kind, name) in written:
+            name = None  # two .vh names for one H-Anim name: the first keeps it
+        if name is None:
+            unnamed.append(vh_name)
+        else:
+            written.add((kind, name))
+        return name, (vh_name if name != vh_name else None)
 
     def joint_context(index: int, depth: int) -> dict:
         j = skeleton.joints[index]
         order["joints"].append(names.hanim(j.name))
+        joint_name, joint_meta = field_name("joint", j.name)
+        joint_names[index] = joint_name
         Qj, cj = Q[index], c[index]
         limits = joint_limits(skeleton, j)
         limit_ctx = None
@@ -95,8 +147,11 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
         segs = []
         for s in world.segments_of.get(index, []):
             order["segments"].append(names.hanim(s.name))
+            seg_name, seg_meta = field_name("segment", s.name)
             seg = {
                 "name": s.name,
+                "field_name": seg_name,
+                "metadata": seg_meta,
                 "def": names.hanim(s.name),
                 "where": where.where(s.span),
                 "mass": None,
@@ -118,6 +173,8 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             segs.append(seg)
         return {
             "name": j.name,
+            "field_name": joint_name,
+            "metadata": joint_meta,
             "def": names.hanim(j.name),
             "where": where.where(j.span),
             "pad": "      " + "  " * depth,
@@ -129,6 +186,15 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
         }
 
     root = joint_context(world.children[-1][0], 0)
+    hanim_motions = []
+    if options.animation == "hanim-motion":
+        from vhdsl.backends import hanim_motion
+
+        if version != "4.0":
+            raise ValueError("HAnimMotion is an X3D 4.0 node (HAnim 2.0): --animation hanim-motion needs --x3d-version 4.0")
+        for n, m in enumerate(motion_irs):
+            ctx = hanim_motion.build(m, fps=options.fps, length_decimals=fmt.length, joint_name=lambda j: joint_names[j], enabled=n == 0 or not enabled_first)
+            hanim_motions.append({**ctx, "def": f"{m.name}-MOTION", "where": where.where(m.span), "description": f"motion {m.name}: {ctx['frames']} frames at {ctx['rate']:g} Hz" + (" (its own frames)" if ctx["dense"] else " (sampled)")})
     motions = motion_contexts(
         world.keys,
         fmt,
@@ -140,8 +206,12 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
     loa = None
     if spec["has_loa"]:
         loa = LOA_PROFILES.get(skeleton.profile or "", -1)
+    if unnamed and notes is not None:
+        notes.append(unnamed_note(skeleton, unnamed))
     return {
-        "x3d": {"version": spec["version"], "component": spec["component"], "hanim_version": spec["hanim_version"], "loa": loa},
+        # HAnimMotion is in level 2 of the HAnim component; everything else in level 1.
+        "x3d": {"version": spec["version"], "component": spec["component"], "level": 2 if hanim_motions else 1, "hanim_version": spec["hanim_version"], "loa": loa},
+        "hanim_motions": hanim_motions,
         **world_context(world, skeleton, title=title, source=source),
         "humanoid": {
             "def": f"{skeleton.name}-HUMANOID",
@@ -150,6 +220,7 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
         },
         "root": root,
         "motions": motions,
+        "metadata_name": METADATA_NAME,
     }
 
 
@@ -163,4 +234,4 @@ def emit_classic(skeleton, motion_irs, **kw) -> str:
     return render("x3d.x3dv.j2", build(skeleton, motion_irs, **kw), xml=False)
 
 
-__all__ = ["DEFAULT_VERSION", "VERSIONS", "build", "emit", "emit_classic", "joint_limits"]
+__all__ = ["DEFAULT_VERSION", "METADATA_NAME", "VERSIONS", "build", "emit", "emit_classic", "hanim_name", "joint_limits"]

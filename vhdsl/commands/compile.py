@@ -25,6 +25,12 @@ def register(sub) -> None:
     p.add_argument("--skeleton", metavar="NAME", help="the skeleton to write (default: the motion's, or the file's first)")
     p.add_argument("--fps", type=float, metavar="F", help="sampling rate for joints whose motion a browser cannot reproduce exactly, and of MJCF keyframes (default: 30)")
     p.add_argument("--x3d-version", choices=["3.3", "4.0"], default=None, help="X3D version: 4.0 (HAnim 2.0, default) or 3.3 (H-Anim component)")
+    p.add_argument(
+        "--animation",
+        choices=["interpolators", "hanim-motion"],
+        default="interpolators",
+        help="how X3D writes motions: TimeSensor + interpolators (default), or one HAnimMotion node each (X3D 4.0; frames at --fps, or a frame table's own)",
+    )
     p.add_argument("--bone", choices=["seed", "box", "none"], default="seed", help="segment shape: the seed paper's template bone (default), a box, or none")
     p.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
     p.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
@@ -61,6 +67,7 @@ def run(args) -> int:
             bone=args.bone,
             x3d_version=args.x3d_version,
             warnings=warnings,
+            animation=args.animation,
         )
     except SelectionError as error:
         raise UsageError(str(error)) from None

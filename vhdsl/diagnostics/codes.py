@@ -75,6 +75,7 @@ _TABLE = [
     Code("VH409", "motion.empty", E, "a motion with no keys and no frames"),
     # -- formats in and out
     Code("VH720", "formats.inertia-raised", W, "principal moments of inertia raised so that MuJoCo accepts them"),
+    Code("VH740", "formats.x3d33-unnamed", Severity.NOTE, "a joint or segment that X3D 3.3's H-Anim (ISO/IEC 19774:2006) has no name for"),
     # -- the tool
     Code("VH901", "io.error", E, "a file could not be read or written"),
     Code("VH902", "internal.error", E, "a bug in vhc"),

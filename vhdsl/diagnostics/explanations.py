@@ -403,6 +403,16 @@ table that has one), or accept the raised moments: the masses and centres of mas
 so the kinematics and the centre of mass, are unchanged.
 """,
     # ------------------------------------------------------------------ tool
+    "VH740": """
+## What it does
+Notes, when compiling with `--x3d-version 3.3`, the joints and segments whose names ISO/IEC 19774:2006 (the H-Anim of X3D 3.3) does not define.
+## Why
+The X3D 3.3 schema allows only the standard's names in an `HAnimJoint`'s or `HAnimSegment`'s `name` (`HumanoidRoot`, `l_ankle`, `l_hand`, ...). vhc writes the 2006 name of every HAnim 2.0 name it knows and leaves `name` out for the others, keeping the .vh name in a `MetadataString` named `vhdsl_name`; a 3.3 browser still animates them (ROUTEs use the DEF names), but a tool that finds joints by name will not see them.
+## Example
+`vhc compile arm.vh -o arm.x3d --x3d-version 3.3` where `arm.vh` has `joint base root { ... }`.
+## Fix
+Nothing, if the figure is not an H-Anim humanoid; otherwise name the joints and segments as HAnim 2.0 does (`l_talocrural`, `l_carpal`, ...), or write X3D 4.0 (the default), which keeps every name.
+""",
     "VH901": """
 ## What it does
 Reports a file or folder that could not be read or written.

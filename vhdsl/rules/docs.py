@@ -67,7 +67,8 @@ def render() -> str:
             out.append(f"`{row.name}` · default severity **{row.severity.value}**")
             if rule is not None and rule.tolerance is not None:
                 out.append(f" · tolerance {rule.tolerance:g} ({rule.tolerance_unit})")
-            out.append(" · " + ("lint rule" if rule is not None else "reported by the check") + "\n\n")
+            by = "lint rule" if rule is not None else {"formats": "reported by `vhc compile` or `vhc import`"}.get(group, "reported by the check")
+            out.append(f" · {by}\n\n")
             out.append(f"{(sections['summary'] or row.summary).strip()}\n\n")
             for section in SECTIONS:
                 body = sections[section].strip()

@@ -15,8 +15,8 @@ class Profile(Rule):
     - `seed` — the seed paper's skeleton, 17 joints with 37 DOFs;
     - `hanim_loa1` — H-Anim Level of Articulation 1: exactly its 18 joints
       (humanoid_root, sacroiliac, vl5, skullbase and, per side, hip, knee,
-      talocrural, midtarsal, shoulder, elbow, radiocarpal; 1.1 names such as
-      `l_ankle` are accepted);
+      talocrural, metatarsophalangeal_2, shoulder, elbow, radiocarpal; 1.1 names
+      such as `l_ankle` and `l_midtarsal` are accepted);
     - `hanim_loa0` — the humanoid_root alone.
     It reports an unknown profile, a wrong joint or DOF count, a missing joint and a
     joint the profile does not have.
