@@ -12,7 +12,7 @@ import pytest
 
 from tests.backends.conftest import vhc
 from tests.conftest import ROOT
-from vhdsl.backends.hanim_motion import euler_zxy
+from vhdsl.hanim.rotations import euler_zxy
 from vhdsl.ir.rotations import axis_angle_matrix
 
 

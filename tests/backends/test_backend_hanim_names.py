@@ -93,3 +93,32 @@ def test_an_loa_claim_writes_2_0_names_for_1_1_aliases(tmp_path, compile_ok):
     assert joints["hanim_r_midtarsal"].get("name") == "r_metatarsophalangeal_2"
     assert joints["hanim_l_wrist"].find("MetadataString").get("value") == '"l_wrist"'
     assert joints["hanim_l_knee"].get("name") == "l_knee"
+
+
+def test_rotation_helpers_compose_back_in_every_axis_order():
+    """vhdsl/hanim/rotations.py: Tait-Bryan angles for every axis order and the one- or
+    two-axis split compose back to the rotation, at gimbal lock too."""
+    import itertools
+
+    import numpy as np
+
+    from vhdsl.hanim.rotations import _about, about_axes, euler, quaternion
+
+    rng = np.random.default_rng(11)
+    for order in itertools.permutations(range(3)):
+        angles = rng.uniform(-3, 3, (300, 3))
+        angles[:, 1] = np.clip(angles[:, 1], -1.5, 1.5)
+        angles[:10, 1] = np.pi / 2
+        m = _about(order[0], angles[:, 0]) @ _about(order[1], angles[:, 1]) @ _about(order[2], angles[:, 2])
+        got = euler(m, order)
+        back = _about(order[0], got[:, 0]) @ _about(order[1], got[:, 1]) @ _about(order[2], got[:, 2])
+        assert np.abs(back - m).max() < 1e-12
+    for axes in [(0,), (2,), (0, 2), (2, 0), (1, 0)]:
+        angles = rng.uniform(-3, 3, (200, len(axes)))
+        m = _about(axes[0], angles[:, 0])
+        for n, axis in enumerate(axes[1:], start=1):
+            m = m @ _about(axis, angles[:, n])
+        assert about_axes(m, axes)[1].max() < 1e-12
+    assert about_axes(_about(1, np.array([0.3])), (0, 2))[1].max() > 0.1  # not about x, z
+    q = quaternion(_about(0, np.array([np.pi]))[0])
+    assert np.allclose(np.abs(q), [0, 1, 0, 0])

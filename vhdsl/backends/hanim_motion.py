@@ -33,6 +33,7 @@ import numpy as np
 from vhdsl.backends import numbers
 from vhdsl.backends.animation import DEFAULT_FPS, hanim_fields
 from vhdsl.backends.local import local_transforms
+from vhdsl.hanim.rotations import euler_zxy
 
 ROTATION_CHANNELS = ("Zrotation", "Xrotation", "Yrotation")
 POSITION_CHANNELS = ("Xposition", "Yposition", "Zposition")
@@ -47,22 +48,6 @@ def frame_times(motion, fps: float | None) -> tuple[np.ndarray, float]:
         return np.zeros(1), 1.0 / (fps or DEFAULT_FPS)
     steps = max(1, int(round(motion.duration * (fps or DEFAULT_FPS))))
     return np.arange(steps + 1) * (motion.duration / steps), motion.duration / steps
-
-
-def euler_zxy(matrices: np.ndarray) -> np.ndarray:
-    """(N, 3, 3) rotations -> (N, 3) angles (z, x, y) in radians with
-    R = Rz(z) · Rx(x) · Ry(y); x in [−π/2, π/2]. At x = ±π/2 (gimbal lock) y is 0 and z
-    takes the whole turn about the vertical, so the composed rotation is still exact."""
-    m = np.asarray(matrices, dtype=float).reshape(-1, 3, 3)
-    # Rz Rx Ry = [[cz cy − sz sx sy, −sz cx, cz sy + sz sx cy],
-    #             [sz cy + cz sx sy,  cz cx, sz sy − cz sx cy],
-    #             [−cx sy,            sx,    cx cy]]
-    cx = np.hypot(m[:, 0, 1], m[:, 1, 1])
-    x = np.arctan2(m[:, 2, 1], cx)
-    free = cx > 1e-9
-    z = np.where(free, np.arctan2(-m[:, 0, 1], m[:, 1, 1]), np.arctan2(m[:, 1, 0], m[:, 0, 0]))
-    y = np.where(free, np.arctan2(-m[:, 2, 0], m[:, 2, 2]), 0.0)
-    return np.stack([z, x, y], axis=1)
 
 
 def _animated_joints(motion) -> dict[int, set[str]]:
@@ -118,4 +103,4 @@ def build(motion, *, fps: float | None, length_decimals: int, joint_name, enable
     }
 
 
-__all__ = ["POSITION_CHANNELS", "ROTATION_CHANNELS", "build", "euler_zxy", "frame_times"]
+__all__ = ["POSITION_CHANNELS", "ROTATION_CHANNELS", "build", "frame_times"]

@@ -9,8 +9,9 @@ Two versions of the H-Anim standard name the same joints differently: ISO/IEC
 restricts a site's name, and the stdlib's sites use the 2006 names, which 2.0 keeps
 in use.
 
-A ``kind`` is ``"joint"`` or ``"segment"``. Imports nothing from vhdsl (the back ends
-and the importers both read it).
+A ``kind`` is ``"joint"`` or ``"segment"``. :mod:`.rotations` holds the rotation
+conventions H-Anim content uses (SFRotation axis–angle, HAnimMotion's Z-X-Y Euler
+angles). Imports nothing from vhdsl (the back ends and the importers both read it).
 """
 
 from __future__ import annotations
