@@ -25,6 +25,7 @@ ALLOWED = {
     "semantic": {"source", "diagnostics", "syntax"},
     "ir": {"source", "diagnostics", "semantic.model", "semantic.units"},
     "backends": {"source", "diagnostics", "ir", "files", "hanim"},
+    "importers": {"source", "diagnostics", "syntax", "hanim"},
     "rules": {"source", "diagnostics", "syntax", "semantic", "ir", "anthropometry"},
     "format": {"source", "diagnostics", "syntax", "files"},
     "pictures": {"source", "diagnostics", "ir", "files", "backends.scene"},

@@ -11,8 +11,9 @@ written with the 2006 name of its .vh name (:mod:`vhdsl.hanim`), and one that 20
 not have gets no ``name`` at all (its DEF still identifies it). X3D 4.0 writes the .vh
 name, except that a humanoid claiming an LOA writes the 2.0 name of a 2006 alias
 (``l_midtarsal`` -> ``l_metatarsophalangeal_2``), so that an LOA claim holds by the
-2.0 list. Whenever the written name is not the .vh name, a ``MetadataString`` named
-``vhdsl_name`` keeps the .vh name.
+2.0 list. Whenever the written name would not give the .vh name back (another name,
+none, or a 2006 name that maps to another 2.0 name), a ``MetadataString`` named
+``vhdsl_name`` keeps the .vh name, which the H-Anim importer reads.
 
 Mapping (docs/backends.md, "H-Anim"):
 
@@ -127,7 +128,10 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             unnamed.append(vh_name)
         else:
             written.add((kind, name))
-        return name, (vh_name if name != vh_name else None)
+        # the .vh name as metadata wherever the written name would not give it back:
+        # another name, none, or a 2006 name an importer maps to another 2.0 name
+        lost = name != vh_name or (VERSIONS[version]["names"] == "2006" and hanim.name_2_0(kind, name) != vh_name)
+        return name, (vh_name if lost else None)
 
     def joint_context(index: int, depth: int) -> dict:
         j = skeleton.joints[index]

@@ -75,6 +75,12 @@ _TABLE = [
     Code("VH409", "motion.empty", E, "a motion with no keys and no frames"),
     # -- formats in and out
     Code("VH720", "formats.inertia-raised", W, "principal moments of inertia raised so that MuJoCo accepts them"),
+    # -- import of H-Anim X3D (VH630-VH659)
+    Code("VH630", "import.x3d-not-xml", E, "an .x3d file that is not well-formed XML"),
+    Code("VH631", "import.x3d-use-without-def", E, "a USE that names no DEF in the X3D file"),
+    Code("VH632", "import.x3d-no-humanoid", E, "an X3D file with no HAnimHumanoid to import"),
+    Code("VH633", "import.x3d-no-root-joint", E, "an HAnimHumanoid without a root joint in its skeleton field"),
+    Code("VH640", "import.hanim-not-imported", Severity.NOTE, "what an imported H-Anim file holds that a .vh module does not"),
     Code("VH740", "formats.x3d33-unnamed", Severity.NOTE, "a joint or segment that X3D 3.3's H-Anim (ISO/IEC 19774:2006) has no name for"),
     # -- the tool
     Code("VH901", "io.error", E, "a file could not be read or written"),

@@ -403,6 +403,56 @@ table that has one), or accept the raised moments: the masses and centres of mas
 so the kinematics and the centre of mass, are unchanged.
 """,
     # ------------------------------------------------------------------ tool
+    "VH630": """
+## What it does
+Reports an `.x3d` file that is not well-formed XML, at the first place the XML parser stops.
+## Why
+vhc reads X3D XML with a strict XML parser; nothing can be imported from a file that does not parse.
+## Example
+`<HAnimJoint name='r'><oops></HAnimJoint>`
+## Fix
+Close or fix the tag the message points at.
+""",
+    "VH631": """
+## What it does
+Reports a `USE` that names no node `DEF`ined in the file.
+## Why
+A USE can only repeat a node defined before; the joint or segment it stands for is unknown.
+## Example
+`<HAnimJoint USE='hanim_l_hip'/>` with no `DEF='hanim_l_hip'`
+## Fix
+DEF the node where it is first written, or correct the name.
+""",
+    "VH632": """
+## What it does
+Reports an X3D file with no `HAnimHumanoid`.
+## Why
+The H-Anim importer reads H-Anim figures: a humanoid with its joint tree; other X3D scenes have no skeleton to import.
+## Example
+`<X3D><Scene><Transform/></Scene></X3D>`
+## Fix
+Import a file with an HAnimHumanoid, or author the skeleton in .vh.
+""",
+    "VH633": """
+## What it does
+Reports an `HAnimHumanoid` whose `skeleton` field holds no `HAnimJoint`.
+## Why
+The root joint of the figure goes in the humanoid's `skeleton` field (containerField='skeleton'); without it there is no tree.
+## Example
+`<HAnimHumanoid name='h'/>`
+## Fix
+Put the root HAnimJoint inside the humanoid with containerField='skeleton'.
+""",
+    "VH640": """
+## What it does
+Lists, once per import, what the H-Anim file holds that the .vh module does not: geometry, skins, sensors, other ROUTEs, moments of inertia, nodes outside the humanoid, a jump at a loop's wrap.
+## Why
+An import never drops anything silently; the skeleton and its motions are imported, the rest of the scene stays in the X3D file.
+## Example
+Importing JinLOA4.x3d notes its 83 sensor ROUTEs and the geometry under its segments.
+## Fix
+Nothing, unless the module needs what is listed; keep the X3D file for the scene.
+""",
     "VH740": """
 ## What it does
 Notes, when compiling with `--x3d-version 3.3`, the joints and segments whose names ISO/IEC 19774:2006 (the H-Anim of X3D 3.3) does not define.

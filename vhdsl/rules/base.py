@@ -37,6 +37,7 @@ GROUPS = {
     "3": "kinematics",
     "4": "motion",
     "5": "style",
+    "6": "import",
     "7": "formats",
     "9": "tool",
 }

@@ -20,6 +20,7 @@ GROUP_TITLES = {
     "kinematics": "Kinematics (VH3xx)",
     "motion": "Motion (VH4xx)",
     "style": "Style (VH5xx)",
+    "import": "Import (VH6xx)",
     "formats": "Formats in and out (VH7xx)",
     "tool": "The tool (VH9xx)",
 }
@@ -67,7 +68,7 @@ def render() -> str:
             out.append(f"`{row.name}` · default severity **{row.severity.value}**")
             if rule is not None and rule.tolerance is not None:
                 out.append(f" · tolerance {rule.tolerance:g} ({rule.tolerance_unit})")
-            by = "lint rule" if rule is not None else {"formats": "reported by `vhc compile` or `vhc import`"}.get(group, "reported by the check")
+            by = "lint rule" if rule is not None else {"import": "reported by the importer", "formats": "reported by `vhc compile`"}.get(group, "reported by the check")
             out.append(f" · {by}\n\n")
             out.append(f"{(sections['summary'] or row.summary).strip()}\n\n")
             for section in SECTIONS:
