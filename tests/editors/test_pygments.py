@@ -306,3 +306,12 @@ def test_lexer_found_through_the_entry_point():
     assert found.__module__ == VhLexer.__module__ and found.__name__ == "VhLexer"
     assert pygments.lexers.get_lexer_by_name("vhdsl").name == "vh"
     assert pygments.lexers.get_lexer_for_filename("walker.vh").name == "vh"
+
+
+def test_the_motion_algebra():
+    tokens = lex("from walk repeat 4 carry none then blend(walk 30 %, run) then mask(walk, wave on vl5)")
+    assert tokens[0] == (Keyword, "from")
+    assert (Keyword.Constant, "none") in tokens
+    assert [v for t, v in tokens if t is Keyword] == ["from", "repeat", "carry", "then", "blend", "then", "mask", "on"]
+    assert (Name.Variable, "vl5") in tokens
+    assert lex("layer(a, b weight 50 % relative first)")[-3:] == [(Keyword, "relative"), (Keyword.Constant, "first"), (Punctuation, ")")]

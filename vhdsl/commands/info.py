@@ -124,6 +124,8 @@ def describe_motion(motion) -> dict:
         "rate": motion.rate,
         "frames": len(motion.key_times()) if motion.keys is None else None,
         "dofs": sorted({motion.skeleton.dof_names[d] for t in motion.tracks for d in t.dofs.tolist()} | {motion.skeleton.dof_names[d] for j in motion.slerp_joints for d in j.dofs.tolist()}),
+        # A composed motion (`from ...`): its outermost operation and the written motions it is made of.
+        "composed": {"operation": motion.operation, "from": [leaf.name for leaf in motion.leaves()]} if hasattr(motion, "leaves") else None,
     }
 
 
@@ -173,7 +175,12 @@ def render_text(skeletons: list[dict], motions: list[dict]) -> str:
     if motions:
         out.append("motions")
         for m in motions:
-            count = f"{m['keys']} keys" if m["keys"] is not None else f"{m['frames']} frames at {m['rate']:g} Hz"
+            if m.get("composed"):
+                count = f"a {m['composed']['operation']} of {', '.join(m['composed']['from'])}, {m['frames']} key times"
+            elif m["keys"] is not None:
+                count = f"{m['keys']} keys"
+            else:
+                count = f"{m['frames']} frames at {m['rate']:g} Hz"
             mode = "loop" if m["loop"] else "once"
             out.append(f"  {m['name']} of {m['skeleton']}: {m['duration']:g} s, {mode}, {m['interpolation']}, {count}, {len(m['dofs'])} DOFs animated")
         out.append("")

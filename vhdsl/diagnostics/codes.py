@@ -73,6 +73,18 @@ _TABLE = [
     Code("VH407", "motion.frame-shape", E, "a frame row with the wrong number of values"),
     Code("VH408", "motion.incomplete-frames", E, "frames without a rate or without channels"),
     Code("VH409", "motion.empty", E, "a motion with no keys and no frames"),
+    # -- motion algebra (issue 12: VH450–VH469; its lint rules VH470–VH479)
+    Code("VH450", "compose.unknown-motion", E, "a motion expression names a motion that is not declared or used"),
+    Code("VH451", "compose.cycle", E, "motions made of each other"),
+    Code("VH452", "compose.skeleton-mismatch", E, "motions of different skeletons composed together"),
+    Code("VH453", "compose.mixed-forms", E, "a composed motion that also has keys, frames or timing settings"),
+    Code("VH454", "compose.crossfade", E, "a crossfade that is negative or longer than a clip it joins"),
+    Code("VH455", "compose.count", E, "a repeat count that is not a whole number of at least 1"),
+    Code("VH456", "compose.time-range", E, "a trim or offset outside the motion it warps"),
+    Code("VH457", "compose.factor", E, "a speed factor or weight out of range"),
+    Code("VH458", "compose.root-carry", E, "a root that cannot be carried over"),
+    Code("VH459", "compose.no-mirror-image", E, "a DOF with no mirror image"),
+    Code("VH460", "compose.weight-keys", E, "blend weight keys out of order or summing to zero"),
     # -- formats in and out
     Code("VH720", "formats.inertia-raised", W, "principal moments of inertia raised so that MuJoCo accepts them"),
     # -- import of H-Anim X3D (VH630-VH659)

@@ -15,7 +15,8 @@ construct                                              token
 ``use``                                                Keyword.Namespace
 every other keyword (``of at end dh dof key`` ...)     Keyword
 ``step linear slerp bspline``, ``about com|proximal|   Keyword.Constant
-distal``
+distal``, ``carry all|position|none``, ``relative
+first|rest``
 units (``m cm mm H deg rad s ms % cycle kg BM Hz``)    Keyword.Type (as Pygments'
                                                        CSS lexer does for units)
 skeleton name (declared, or after ``motion .. of``)    Name.Class
@@ -23,7 +24,7 @@ joint name / motion name (declared)                    Name.Function
 segment name (declared, or in ``at end of``)           Name.Entity
 site name                                              Name.Label
 joint references (parent after ``of``, ``mirror``,     Name.Variable
-``l_hip.rx``)
+``l_hip.rx``, a mask's ``on``)
 DOF names ``rx ry rz tx ty tz``                        Name.Attribute
 DH parameter names ``alpha theta a d``                 Name.Property
 skeleton parameters being declared                     Name.Variable
@@ -67,10 +68,15 @@ OTHER_KEYWORDS = (
     "root", "of", "at", "end", "dh", "orient", "dof", "length", "direction", "mass",
     "com", "gyration", "about", "mirror", "table", "profile", "duration", "loop",
     "once", "interpolate", "key", "rate", "channels", "frames",
+    # the motion algebra (`from EXPR`)
+    "from", "then", "crossfade", "carry", "speed", "trim", "to", "offset", "repeat",
+    "stride", "reverse", "blend", "layer", "weight", "relative", "mask", "on",
 )
 KEYWORDS = ("use",) + DECLARATION_KEYWORDS + OTHER_KEYWORDS
 INTERPOLATIONS = ("step", "linear", "slerp", "bspline")
 GYRATION_REFS = ("com", "proximal", "distal")
+CARRY_MODES = ("all", "position", "none")
+LAYER_REFERENCES = ("first", "rest")
 DH_NAMES = ("alpha", "theta", "a", "d")
 DOF_AXES = ("rx", "ry", "rz", "tx", "ty", "tz")
 #: Unit words (``%`` is matched on its own); longest first so ``ms`` beats ``m``.
@@ -129,6 +135,11 @@ class VhLexer(RegexLexer):
              bygroups(Keyword, Whitespace, Keyword.Constant)),
             (rf"(about)(\s+)({'|'.join(GYRATION_REFS)}){_END_OF_WORD}",
              bygroups(Keyword, Whitespace, Keyword.Constant)),
+            (rf"(carry)(\s+)({'|'.join(CARRY_MODES)}){_END_OF_WORD}",
+             bygroups(Keyword, Whitespace, Keyword.Constant)),
+            (rf"(relative)(\s+)({'|'.join(LAYER_REFERENCES)}){_END_OF_WORD}",
+             bygroups(Keyword, Whitespace, Keyword.Constant)),
+            (rf"(on)(\s+)({_NAME})", bygroups(Keyword, Whitespace, Name.Variable)),
             (rf"dof{_END_OF_WORD}", Keyword, "dof"),
             (rf"dh{_END_OF_WORD}", Keyword, "dh"),
             # JOINT.DOF, in a key's assignments and in `channels` (where a unit follows).

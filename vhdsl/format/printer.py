@@ -73,6 +73,9 @@ class Line:
             self.trailing = text if self.trailing is None else self.trailing + " " + text
 
 
+_MOTION_WIDTH = 96  # a longer `from` sequence gets one clip per line
+
+
 def format_module(source: SourceFile, module: ast.Module) -> str:
     """The canonical text of ``module``, parsed from ``source``."""
     printer = _Printer(source)
@@ -458,6 +461,67 @@ class _Printer:
 
     def print_SiteDecl(self, node, indent):
         return self.simple(node, indent, f"site {node.name.value} at {self.target(node.target)}")
+
+    def print_FromDecl(self, node: ast.FromDecl, indent: int) -> Line:
+        flat = f"from {self.motion_expr(node.source)}"
+        if len(flat) + indent <= _MOTION_WIDTH or not isinstance(node.source, ast.SequenceExpr):
+            return self.simple(node, indent, flat)
+        # A long sequence: one clip per line, each `then` under the first.
+        parts = []
+        seq = node.source
+        while isinstance(seq, ast.SequenceExpr):
+            parts.append("then " + self.motion_expr(seq.second, 1) + self.seam(seq))
+            seq = seq.first
+        lines = [Line(indent, "from " + self.motion_expr(seq, 0))] + [Line(indent + 4, p) for p in reversed(parts)]
+        return self.listed(node, indent, lines)
+
+    # -- motion expressions: `then` (0) < prefixes (1) < postfix warps (2) < atoms (3)
+    def seam(self, node: ast.SequenceExpr) -> str:
+        text = f" crossfade {self.expr(node.crossfade.value)}" if node.crossfade is not None else ""
+        return text + (f" carry {node.carry.mode}" if node.carry is not None else "")
+
+    def motion_expr(self, node, level: int = 0) -> str:
+        """A motion expression, parenthesised where its context binds tighter."""
+        if isinstance(node, ast.SequenceExpr):
+            second = self.motion_expr(node.second, 1)
+            if isinstance(node.second, ast.RepeatExpr) and node.second.carry is not None:
+                second = f"({second})"  # its `carry` would otherwise be read as the repeat's
+            text, own = f"{self.motion_expr(node.first, 0)} then {second}{self.seam(node)}", 0
+        elif isinstance(node, (ast.MirrorExpr, ast.ReverseExpr)):
+            word = "mirror" if isinstance(node, ast.MirrorExpr) else "reverse"
+            text, own = f"{word} {self.motion_expr(node.motion, 1)}", 1
+        elif isinstance(node, ast.SpeedExpr):
+            text, own = f"{self.motion_expr(node.motion, 2)} speed {self.expr(node.factor)}", 2
+        elif isinstance(node, ast.TrimExpr):
+            text, own = f"{self.motion_expr(node.motion, 2)} trim {self.expr(node.start)} to {self.expr(node.end)}", 2
+        elif isinstance(node, ast.OffsetExpr):
+            text, own = f"{self.motion_expr(node.motion, 2)} offset {self.expr(node.shift)}", 2
+        elif isinstance(node, ast.RepeatExpr):
+            text = f"{self.motion_expr(node.motion, 2)} repeat {self.expr(node.count)}"
+            text += f" stride {self.vector(node.stride.value)}" if node.stride is not None else ""
+            text += f" carry {node.carry.mode}" if node.carry is not None else ""
+            own = 2
+        elif isinstance(node, ast.BlendExpr):
+            text, own = "blend(" + ", ".join(self.blend_item(i) for i in node.items) + ")", 3
+        elif isinstance(node, ast.LayerExpr):
+            text = f"layer({self.motion_expr(node.base)}, {self.motion_expr(node.additive)}"
+            text += f" weight {self.expr(node.weight.value)}" if node.weight is not None else ""
+            text += f" relative {node.relative.to}" if node.relative is not None else ""
+            text, own = text + ")", 3
+        elif isinstance(node, ast.MaskExpr):
+            parts = [f"{self.motion_expr(p.motion)} on {p.joint.value}" for p in node.parts]
+            text, own = f"mask({', '.join([self.motion_expr(node.base)] + parts)})", 3
+        else:
+            text, own = node.name.value, 3
+        return f"({text})" if own < level else text
+
+    def blend_item(self, item: ast.BlendItem) -> str:
+        text = self.motion_expr(item.motion)
+        if item.keys is not None:
+            text += " { " + ", ".join(f"{self.expr(k.time)} = {self.expr(k.weight)}" for k in item.keys) + " }"
+        elif item.weight is not None:
+            text += f" {self.expr(item.weight)}"
+        return text
 
     def print_DurationDecl(self, node, indent):
         return self.simple(node, indent, f"duration {self.expr(node.value)}")

@@ -31,6 +31,7 @@ class Model:
         self.motion_names = _ordered(program.local_motions, program.motions)
         self._skeletons: dict[str, SkeletonIR] = {}
         self._motions: dict[str, MotionIR] = {}
+        self._by_id: dict[int, MotionIR] = {}
 
     def skeleton(self, name: str | None = None) -> SkeletonIR:
         """The skeleton called ``name``; with None, the only or the first one."""
@@ -49,9 +50,22 @@ class Model:
         if name not in self.program.motions:
             raise KeyError(f"no motion `{name}`; motions: {', '.join(self.motion_names) or 'none'}")
         if name not in self._motions:
-            motion = self.program.motions[name]
-            self._motions[name] = lower_motion(motion, self.skeleton(motion.skeleton.name))
+            self._motions[name] = self._lower(self.program.motions[name])
         return self._motions[name]
+
+    def _lower(self, motion: sem.Motion) -> MotionIR:
+        """Lower one checked motion (once: operands of compositions are cached by
+        identity, since a used module's motion may share a name with a local one)."""
+        cached = self._by_id.get(id(motion))
+        if cached is None:
+            if motion.composition is not None:
+                from vhdsl.ir.compose import lower_composition
+
+                cached = lower_composition(motion, self._lower)
+            else:
+                cached = lower_motion(motion, self.skeleton(motion.skeleton.name))
+            self._by_id[id(motion)] = cached
+        return cached
 
     def __repr__(self) -> str:
         return f"<vhdsl.Model {self.path!r}: skeletons {self.skeleton_names}, motions {self.motion_names}>"

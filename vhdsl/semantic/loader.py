@@ -16,6 +16,7 @@ from pathlib import Path
 
 from vhdsl.diagnostics import Diagnostic, Label, diagnostic
 from vhdsl.semantic.model import Motion, Program, Skeleton
+from vhdsl.semantic.compose import build_composed, from_decl
 from vhdsl.semantic.motion import build_motion
 from vhdsl.diagnostics.suggest import did_you_mean
 from vhdsl.semantic.skeleton import build_skeleton
@@ -116,6 +117,7 @@ class Loader:
         loaded = LoadedModule(resolved, source, module, ok=module is not None)
         if module is not None:
             visible: dict[str, tuple[Skeleton, Span | None]] = {}
+            visible_motions: dict[str, Motion] = {}  # the used modules' motions, for `from`
             for item in module.items:
                 if isinstance(item, ast.UseDecl):
                     used = self.use(item, resolved, source)
@@ -135,6 +137,8 @@ class Loader:
                             )
                             continue
                         visible.setdefault(name, (skeleton, item.target.span))
+                    for name, motion in used.motions.items():
+                        visible_motions.setdefault(name, motion)
             for item in module.items:
                 if isinstance(item, ast.SkeletonDecl):
                     name = item.name.value
@@ -158,6 +162,7 @@ class Loader:
                     else:
                         loaded.ok = False
             scope = {name: s for name, (s, _) in visible.items()} | loaded.skeletons
+            composed: list[ast.MotionDecl] = []  # `from ...`: checked after the motions they use
             for item in module.items:
                 if isinstance(item, ast.MotionDecl):
                     name = item.name.value
@@ -173,9 +178,39 @@ class Loader:
                         continue
                     if item.skeleton.value in visible_failed(module, loaded, visible):
                         continue
+                    if from_decl(item) is not None:
+                        if any(c.name.value == name for c in composed):
+                            first = next(c for c in composed if c.name.value == name)
+                            self.report(
+                                diagnostic(
+                                    "VH102",
+                                    f"motion `{name}` is declared twice",
+                                    item.name.span,
+                                    labels=[Label(first.name.span, "first declared here")],
+                                )
+                            )
+                        else:
+                            composed.append(item)
+                        continue
                     motion = build_motion(item, scope, source, self.report)
                     if motion is not None:
                         loaded.motions[name] = motion
+            if composed:
+                order = [i.name.value for i in module.items if isinstance(i, ast.MotionDecl)]
+                seen = {**visible_motions, **loaded.motions}
+                fresh = build_composed([c for c in composed if c.name.value not in loaded.motions], scope, seen, source, self.report)
+                for name in [c.name.value for c in composed if c.name.value in loaded.motions]:
+                    clash = next(c for c in composed if c.name.value == name)
+                    self.report(
+                        diagnostic(
+                            "VH102",
+                            f"motion `{name}` is declared twice",
+                            clash.name.span,
+                            labels=[Label(loaded.motions[name].name_span, "first declared here")],
+                        )
+                    )
+                merged = {**loaded.motions, **fresh}
+                loaded.motions = {n: merged[n] for n in dict.fromkeys(order) if n in merged}
         self.loading.pop()
         self.loaded[resolved] = loaded
         return loaded

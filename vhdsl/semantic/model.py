@@ -145,13 +145,36 @@ class Key:
 
 
 @dataclass
+class Composition:
+    """A checked motion expression (``from EXPR``), every number SI.
+
+    ``operation`` is "motion" (a reference: ``motion`` is the checked operand) or one
+    of "sequence", "repeat", "blend", "layer", "mask", "speed", "reverse", "trim",
+    "offset", "mirror"; ``operands`` the sub-expressions in order; ``options`` the
+    operation's parameters: crossfade (s) and carry; count, stride ((3,) m) and carry;
+    weights (per operand a number, or (times (K,), weights (K,)) keys); weight and
+    relative ("first" | "rest"); joints (the mask's subtree roots, one per operand after
+    the base); factor; start and end (s); shift (s). ``duration`` (s) and ``loop`` are
+    what the composed motion will have."""
+
+    operation: str
+    span: Span
+    operands: list["Composition"] = field(default_factory=list)
+    motion: "Motion | None" = None
+    options: dict = field(default_factory=dict)
+    duration: float = 0.0
+    loop: bool = False
+
+
+@dataclass
 class Motion:
     """A checked motion bound to ``skeleton``.
 
-    Exactly one of the two forms is set: ``keys`` (sorted by time, inside
-    [0, duration]) or ``frames`` ((N, C) SI values, one column per ``channels`` entry,
-    sampled at ``rate`` Hz). ``duration`` is in seconds; ``loop`` True repeats the
-    cycle; ``interpolation`` is "step" | "linear" | "slerp" | "bspline"."""
+    Exactly one of the three forms is set: ``keys`` (sorted by time, inside
+    [0, duration]), ``frames`` ((N, C) SI values, one column per ``channels`` entry,
+    sampled at ``rate`` Hz), or ``composition`` (made of other motions, ``from``).
+    ``duration`` is in seconds; ``loop`` True repeats the cycle; ``interpolation`` is
+    "step" | "linear" | "slerp" | "bspline" ("composed" for a composition)."""
 
     name: str
     skeleton: Skeleton
@@ -165,6 +188,7 @@ class Motion:
     channels: list[str] | None = None
     frames: np.ndarray | None = None
     frames_span: Span | None = None
+    composition: Composition | None = None
 
 
 @dataclass

@@ -326,7 +326,154 @@ class FramesDecl(Node):
     values: Any  # np.ndarray, shape (rows, columns)
 
 
-MotionItem = Union[DurationDecl, LoopDecl, InterpolateDecl, KeyDecl, RateDecl, ChannelsDecl, FramesDecl]
+# ----------------------------------------------------------------------------- motion algebra
+
+
+class MotionRef(Node):
+    """A motion by name (of this module or a used one)."""
+
+    name: Ident
+
+
+class Crossfade(Node):
+    """``crossfade TIME`` of a sequence."""
+
+    value: Expr
+
+
+class Carry(Node):
+    """``carry all|position|none``: what of the root a sequence or repeat carries over."""
+
+    mode: Literal["all", "position", "none"]
+
+
+class Stride(Node):
+    """``stride (x, y, z) m``: a repeat's extra root advance per cycle."""
+
+    value: Vector
+
+
+class LayerWeight(Node):
+    """``weight W`` of a layer."""
+
+    value: Expr
+
+
+class Relative(Node):
+    """``relative first|rest``: what a layer's additive motion is the difference from."""
+
+    to: Literal["first", "rest"]
+
+
+class SequenceExpr(Node):
+    """``first then second [crossfade T] [carry MODE]``."""
+
+    first: "MotionExpr"
+    second: "MotionExpr"
+    crossfade: Crossfade | None = None
+    carry: Carry | None = None
+
+
+class MirrorExpr(Node):
+    """``mirror M``: left and right swapped."""
+
+    motion: "MotionExpr"
+
+
+class ReverseExpr(Node):
+    """``reverse M``: played backwards."""
+
+    motion: "MotionExpr"
+
+
+class SpeedExpr(Node):
+    """``M speed F``: played F times as fast."""
+
+    motion: "MotionExpr"
+    factor: Expr
+
+
+class TrimExpr(Node):
+    """``M trim T0 to T1``: the part between two times (s or fractions of M)."""
+
+    motion: "MotionExpr"
+    start: Expr
+    end: Expr
+
+
+class OffsetExpr(Node):
+    """``M offset T``: shifted T later (a phase shift for a loop)."""
+
+    motion: "MotionExpr"
+    shift: Expr
+
+
+class RepeatExpr(Node):
+    """``M repeat N [stride V] [carry MODE]``: N cycles, the root advancing."""
+
+    motion: "MotionExpr"
+    count: Expr
+    stride: Stride | None = None
+    carry: Carry | None = None
+
+
+class WeightKey(Node):
+    """``TIME = WEIGHT`` in a blend's keyed weight."""
+
+    time: Expr
+    weight: Expr
+
+
+class BlendItem(Node):
+    """One operand of a blend: the motion and its constant ``weight`` or weight
+    ``keys`` (neither: weight 1)."""
+
+    motion: "MotionExpr"
+    weight: Expr | None = None
+    keys: list[WeightKey] | None = None
+
+
+class BlendExpr(Node):
+    """``blend(M1 W1, M2 W2, ...)``."""
+
+    items: list[BlendItem]
+
+
+class LayerExpr(Node):
+    """``layer(BASE, ADDITIVE [weight W] [relative first|rest])``."""
+
+    base: "MotionExpr"
+    additive: "MotionExpr"
+    weight: LayerWeight | None = None
+    relative: Relative | None = None
+
+
+class MaskPart(Node):
+    """``M on JOINT``: the subtree from JOINT down takes M."""
+
+    motion: "MotionExpr"
+    joint: Ident
+
+
+class MaskExpr(Node):
+    """``mask(BASE, M on JOINT, ...)``."""
+
+    base: "MotionExpr"
+    parts: list[MaskPart]
+
+
+MotionExpr = Union[MotionRef, SequenceExpr, MirrorExpr, ReverseExpr, SpeedExpr, TrimExpr, OffsetExpr, RepeatExpr, BlendExpr, LayerExpr, MaskExpr]
+for _node in (SequenceExpr, MirrorExpr, ReverseExpr, SpeedExpr, TrimExpr, OffsetExpr, RepeatExpr, BlendItem, LayerExpr, MaskPart, MaskExpr):
+    _node.model_rebuild()
+
+
+class FromDecl(Node):
+    """``from EXPR``: the motion is made of other motions."""
+
+    source: MotionExpr
+
+
+MotionItem = Union[DurationDecl, LoopDecl, InterpolateDecl, KeyDecl, RateDecl, ChannelsDecl, FramesDecl, FromDecl]
 
 
 class MotionDecl(Node):

@@ -35,6 +35,8 @@ WORD_TERMINALS = (
     ("GYRATION_REF", frozenset({"com", "proximal", "distal"})),
     ("LOOP", frozenset({"loop", "once"})),
     ("INTERPOLATION", frozenset({"step", "linear", "slerp", "bspline"})),
+    ("CARRY", frozenset({"all", "position", "none"})),
+    ("RELATIVE", frozenset({"first", "rest"})),
 )
 
 _MASTER = re.compile(

@@ -37,7 +37,7 @@ class _FrameTableError(Exception):
 # kept by lark only so that a node's span can reach from its first keyword to its
 # closing brace, and is dropped before the rule's method sees its children.
 _KEPT_TERMINALS = frozenset(
-    {"NAME", "NUMBER", "STRING", "UNIT", "DOF_AXIS", "DH_NAME", "GYRATION_REF", "INTERPOLATION", "LOOP", "ROOT", "FRAME_TABLE"}
+    {"NAME", "NUMBER", "STRING", "UNIT", "DOF_AXIS", "DH_NAME", "GYRATION_REF", "INTERPOLATION", "LOOP", "ROOT", "FRAME_TABLE", "CARRY", "RELATIVE"}
 )
 
 
@@ -276,6 +276,93 @@ class _Builder:
         if problem is not None:
             raise _FrameTableError(problem)
         return _make(ast.FramesDecl, span=self._span(meta), values=values)
+
+    # -- motion algebra (optional parts are told apart by type: keywords are dropped)
+    def from_decl(self, meta, children):
+        return _make(ast.FromDecl, span=self._span(meta), source=children[0])
+
+    def motion_atom(self, meta, children):  # a parenthesised motion expression
+        return children[0]
+
+    def motion_ref(self, meta, children):
+        return _make(ast.MotionRef, span=self._span(meta), name=self._ident(children[0]))
+
+    def crossfade(self, meta, children):
+        return _make(ast.Crossfade, span=self._span(meta), value=children[0])
+
+    def carry(self, meta, children):
+        return _make(ast.Carry, span=self._span(meta), mode=str(children[0]))
+
+    def stride(self, meta, children):
+        return _make(ast.Stride, span=self._span(meta), value=children[0])
+
+    def layer_weight(self, meta, children):
+        return _make(ast.LayerWeight, span=self._span(meta), value=children[0])
+
+    def relative(self, meta, children):
+        return _make(ast.Relative, span=self._span(meta), to=str(children[0]))
+
+    def sequence_expr(self, meta, children):
+        first, second, *options = children
+        crossfade = next((o for o in options if isinstance(o, ast.Crossfade)), None)
+        carry = next((o for o in options if isinstance(o, ast.Carry)), None)
+        return _make(ast.SequenceExpr, span=self._span(meta), first=first, second=second, crossfade=crossfade, carry=carry)
+
+    def mirror_expr(self, meta, children):
+        return _make(ast.MirrorExpr, span=self._span(meta), motion=children[0])
+
+    def reverse_expr(self, meta, children):
+        return _make(ast.ReverseExpr, span=self._span(meta), motion=children[0])
+
+    def speed_expr(self, meta, children):
+        motion, factor = children
+        return _make(ast.SpeedExpr, span=self._span(meta), motion=motion, factor=factor)
+
+    def trim_expr(self, meta, children):
+        motion, start, end = children
+        return _make(ast.TrimExpr, span=self._span(meta), motion=motion, start=start, end=end)
+
+    def offset_expr(self, meta, children):
+        motion, shift = children
+        return _make(ast.OffsetExpr, span=self._span(meta), motion=motion, shift=shift)
+
+    def repeat_expr(self, meta, children):
+        motion, count, *options = children
+        stride = next((o for o in options if isinstance(o, ast.Stride)), None)
+        carry = next((o for o in options if isinstance(o, ast.Carry)), None)
+        return _make(ast.RepeatExpr, span=self._span(meta), motion=motion, count=count, stride=stride, carry=carry)
+
+    def blend_expr(self, meta, items):
+        return _make(ast.BlendExpr, span=self._span(meta), items=items)
+
+    def blend_item(self, meta, children):
+        motion, *weight = children
+        weight = weight[0] if weight else None
+        keys = weight if isinstance(weight, list) else None
+        return _make(ast.BlendItem, span=self._span(meta), motion=motion, weight=None if keys is not None else weight, keys=keys)
+
+    def weight_keys(self, meta, keys):
+        out = _Seq(keys)
+        out.start, out.end = meta.start, meta.end
+        return out
+
+    def weight_key(self, meta, children):
+        time, weight = children
+        return _make(ast.WeightKey, span=self._span(meta), time=time, weight=weight)
+
+    def layer_expr(self, meta, children):
+        base, additive, *options = children
+        weight = next((o for o in options if isinstance(o, ast.LayerWeight)), None)
+        relative = next((o for o in options if isinstance(o, ast.Relative)), None)
+        return _make(ast.LayerExpr, span=self._span(meta), base=base, additive=additive, weight=weight, relative=relative)
+
+    def mask_expr(self, meta, children):
+        base, *parts = children
+        return _make(ast.MaskExpr, span=self._span(meta), base=base, parts=parts)
+
+    def mask_part(self, meta, children):
+        motion, joint = children
+        return _make(ast.MaskPart, span=self._span(meta), motion=motion, joint=self._ident(joint))
 
     # -- expressions
     def quantity(self, meta, children):
