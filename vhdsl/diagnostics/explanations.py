@@ -380,6 +380,144 @@ motion idle of Humanoid { duration 1 s }
 ## Fix
 Add keys or frames, or remove the motion.
 """,
+    # ------------------------------------------------------------------ motion algebra
+    "VH450": """
+## What it does
+Reports a name in a `from` expression that is no motion of this module or of a module it uses.
+## Why
+A composed motion is made of other motions; an unknown name is usually a typo or a missing `use`.
+## Example
+```vh
+motion stroll of Humanoid { from wlak repeat 2 }
+```
+## Fix
+Spell the motion's name as declared (the hint suggests the nearest), or `use` the module that declares it.
+""",
+    "VH451": """
+## What it does
+Reports composed motions that are made of each other, directly or through others (`a` from `b`, `b` from `a`).
+## Why
+Such a motion has no definition: evaluating it would never end.
+## Example
+```vh
+motion a of Humanoid { from b }
+motion b of Humanoid { from a speed 2 }
+```
+## Fix
+Make one of them from written motions (keys or frames) only.
+""",
+    "VH452": """
+## What it does
+Reports a motion of another skeleton in a composition — a blend, a sequence, a mask, any operation — or composed into a motion declared `of` another skeleton.
+## Why
+DOFs are matched by position in the skeleton; mixing skeletons would pair unrelated joints.
+## Example
+```vh
+motion mix of Humanoid { from blend(walk, hop_of_tiny) }
+```
+## Fix
+Compose motions of one skeleton; retarget the other motion first.
+""",
+    "VH453": """
+## What it does
+Reports keys, frames, `duration`, `loop`/`once` or `interpolate` in a motion made with `from`.
+## Why
+A composed motion's timing follows from its expression (`then` adds the durations, `speed` divides them, ...); a second, written timing would contradict it.
+## Example
+```vh
+motion m of Humanoid { from walk repeat 2; duration 3 s }
+```
+## Fix
+Remove the setting and say it in the expression (`speed`, `trim`, `repeat`), or put the keys into a motion of their own and compose it.
+""",
+    "VH454": """
+## What it does
+Reports a crossfade that is negative or longer than either clip of the sequence.
+## Why
+During the crossfade both clips play; it cannot start before the first clip starts or outlast the second.
+## Example
+```vh
+motion m of Humanoid { from bow then walk crossfade 3 s }   // walk lasts 1.1 s
+```
+## Fix
+Use a crossfade no longer than the shorter clip.
+""",
+    "VH455": """
+## What it does
+Reports a repeat count that is not a whole number of at least 1, or the repeat of a motion that lasts 0 s.
+## Why
+A repeat plays whole cycles; a fraction of a cycle is a `trim`.
+## Example
+```vh
+motion m of Humanoid { from walk repeat 2.5 }
+```
+## Fix
+Give a whole number (`repeat 2`), and `trim` for the part of a cycle: `(walk repeat 3) trim 0 s to 2.75 s`.
+""",
+    "VH456": """
+## What it does
+Reports a trim whose start is not before its end or lies outside the motion (only a loop may be trimmed past its end), and a motion that does not loop offset to start earlier.
+## Why
+There is no motion outside [0, duration] of a motion that plays once, so the warp would be empty or undefined.
+## Example
+```vh
+motion m of Humanoid { from bow trim 1 s to 3 s }   // bow lasts 1.5 s
+```
+## Fix
+Keep the interval inside the motion, or trim a loop; use `trim` instead of a negative `offset`.
+""",
+    "VH457": """
+## What it does
+Reports a speed factor that is not above 0 and a blend weight below 0.
+## Why
+Speed 0 stops time and a negative speed is `reverse`; a blend weight is a share of the mix.
+## Example
+```vh
+motion m of Humanoid { from walk speed 0 }
+```
+## Fix
+Use a positive factor (`speed 50 %` for half speed, `reverse` for backwards) and weights of 0 or more.
+""",
+    "VH458": """
+## What it does
+Reports a sequence or repeat that carries the root over when the root cannot express it, and a `stride` with a vertical component.
+## Why
+Carrying over moves the root horizontally (and turns it about the vertical): its translation DOFs must come before its rotations and move it along x and z, and for the heading its rotations must turn it about +Y. A stride is a step over the floor.
+## Example
+```vh
+skeleton Arm { joint base root { dof rz } joint hand of base { at (0, 0.3, 0) m; dof rx } }
+motion lift of Arm { key 0 s { hand.rx = 0 deg } key 1 s { hand.rx = 40 deg } }
+motion twice of Arm { from lift then lift }
+```
+## Fix
+Write `carry position` or `carry none`, or give the root translation DOFs before its rotation DOFs; make the stride horizontal (`stride (0, 0, 1.3) m`).
+""",
+    "VH459": """
+## What it does
+Reports `mirror` on a skeleton with a joint on the midline (in no `mirror` pair) whose DOF axis is neither along nor across the mirror plane x = 0.
+## Why
+Such a rotation has no mirror image among the joint's own DOFs, so the mirrored motion cannot be written in them.
+## Example
+```vh
+skeleton Arm { joint base root { dof tx, tz, ry } joint hand of base { at (0, 0.3, 0) m; orient (0, 0, 1) 30 deg; dof rx } }
+motion lift of Arm { key 0 s { hand.rx = 0 deg } key 1 s { hand.rx = 40 deg } }
+motion other of Arm { from mirror lift }
+```
+## Fix
+Build left and right sides with `mirror` and keep midline joints' axes along x, y or z.
+""",
+    "VH460": """
+## What it does
+Reports blend weight keys that are not in increasing time, and blend weights that are all 0 at some time.
+## Why
+Weights are normalised at every time: with all of them 0 there is nothing to mix.
+## Example
+```vh
+motion m of Humanoid { from blend(walk { 0 s = 1, 1 s = 0 }, run { 0 s = 0, 1 s = 0 }) }
+```
+## Fix
+Keep some weight above 0 at every time, and write weight keys in increasing time.
+""",
     # ------------------------------------------------------------------ formats
     "VH720": """
 ## What it does

@@ -46,7 +46,8 @@ three orthogonal axes or one vertical axis) before anything is lowered.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import dataclasses
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
@@ -73,6 +74,9 @@ class ComposedMotionIR(MotionIR):
     """A motion made by an operation of the algebra. Beyond :class:`MotionIR`:
     ``operation`` its name ("sequence", "repeat", "blend", "layer", "mask", "speed",
     "reverse", "trim", "offset", "mirror"); ``operands`` the motions it combines;
+    ``options`` its parameters (SI: crossfade, carry, count, stride, weights, weight,
+    reference, joints, factor, start, end, shift); ``expression`` the span of the
+    expression that made it (``span`` is the motion's, for a named motion);
     ``evaluate`` t (N,) in [0, duration] → (N, D) poses; ``trace`` t (N,) → list of
     (leaf MotionIR, leaf times (N,), active (N,) bool). ``interpolation`` is
     "composed"; ``tracks`` hold exact values at the key times (module docstring)."""
@@ -81,6 +85,8 @@ class ComposedMotionIR(MotionIR):
     operands: tuple = ()
     evaluate: object = None
     trace: object = None
+    options: dict = field(default_factory=dict)
+    expression: Span | None = None
 
     def values_at(self, t: np.ndarray) -> np.ndarray:
         t = sampling.motion_time(np.asarray(t, dtype=float).ravel(), self.duration, self.loop)
@@ -187,7 +193,7 @@ def _tracks(evaluate, times_by_dof: dict[int, np.ndarray], duration: float) -> t
     return tuple(out)
 
 
-def _composed(name, operation, operands, skeleton, duration, loop, span, evaluate, trace, times_by_dof) -> ComposedMotionIR:
+def _composed(name, operation, operands, skeleton, duration, loop, span, evaluate, trace, times_by_dof, options=None) -> ComposedMotionIR:
     duration = float(duration)
     loop = bool(loop) and duration > 0.0
 
@@ -207,6 +213,8 @@ def _composed(name, operation, operands, skeleton, duration, loop, span, evaluat
         operands=tuple(operands),
         evaluate=evaluate,
         trace=trace,
+        options=dict(options or {}),
+        expression=span,
     )
 
 
@@ -475,7 +483,7 @@ def sequence(a: MotionIR, b: MotionIR, *, crossfade: float = 0.0, carry: str = "
         if crossfade > 0.0:
             times[d].append(_grid(seam, a.duration))
     by_dof = {d: np.concatenate(v) for d, v in times.items()}
-    return _composed(name or f"{a.name}_then_{b.name}", "sequence", (a, b), skeleton, seam + b.duration, False, span or a.span, evaluate, trace, by_dof)
+    return _composed(name or f"{a.name}_then_{b.name}", "sequence", (a, b), skeleton, seam + b.duration, False, span or a.span, evaluate, trace, by_dof, {"crossfade": crossfade, "carry": carry})
 
 
 def repeat(a: MotionIR, count: int, *, stride=None, carry: str = "all", name: str = "", span: Span | None = None) -> ComposedMotionIR:
@@ -524,7 +532,7 @@ def repeat(a: MotionIR, count: int, *, stride=None, carry: str = "all", name: st
         by_dof[dof] = np.concatenate([ta + k * d for k in range(count)] + [np.arange(count + 1) * d])
     for dof in np.concatenate([frame.translations, frame.rotations if carry == "all" else []]).astype(int).tolist():
         by_dof.setdefault(dof, np.arange(count + 1) * d)
-    return _composed(name or f"{a.name}_x{count}", "repeat", (a,), skeleton, count * d, False, span or a.span, evaluate, trace, by_dof)
+    return _composed(name or f"{a.name}_x{count}", "repeat", (a,), skeleton, count * d, False, span or a.span, evaluate, trace, by_dof, {"count": count, "stride": stride, "carry": carry})
 
 
 def _weight_values(weights, t: np.ndarray) -> np.ndarray:
@@ -548,7 +556,8 @@ def blend(motions: list[MotionIR], weights=None, *, name: str = "", span: Span |
     """A weighted mix of ``motions`` (one skeleton). ``weights`` one per motion, each a
     number or (times, values) keys; equal weights when None. Each motion is sampled
     at the same absolute time; the mix lasts as long as the longest and loops when
-    every operand loops with one duration."""
+    every operand loops with one duration (and no weight is keyed: then it lasts until
+    the last weight key too)."""
     motions = list(motions)
     if len(motions) < 2:
         raise CompositionError("a blend mixes two motions or more")
@@ -557,8 +566,11 @@ def blend(motions: list[MotionIR], weights=None, *, name: str = "", span: Span |
     if len(weights) != len(motions):
         raise CompositionError(f"{len(weights)} weights for {len(motions)} motions")
     skeleton = motions[0].skeleton
-    duration = max(m.duration for m in motions)
-    loop = all(m.loop for m in motions) and len({m.duration for m in motions}) == 1
+    keyed = [float(np.max(w[0])) for w in weights if isinstance(w, tuple)]
+    # Keyed weights are a timeline of their own: the mix lasts until their last key too
+    # and does not loop.
+    duration = max([m.duration for m in motions] + keyed)
+    loop = all(m.loop for m in motions) and len({m.duration for m in motions}) == 1 and not keyed
 
     def evaluate(t):
         return blend_poses(skeleton, [m.values_at(t) for m in motions], _weight_values(weights, t))
@@ -572,7 +584,7 @@ def blend(motions: list[MotionIR], weights=None, *, name: str = "", span: Span |
         for dof, tm in dof_times(m).items():
             by_dof.setdefault(dof, []).append(tm)
     grid = _grid(0.0, duration)
-    return _composed(name or "blend", "blend", motions, skeleton, duration, loop, span or motions[0].span, evaluate, trace, {d: np.concatenate(v + [grid]) for d, v in by_dof.items()})
+    return _composed(name or "blend", "blend", motions, skeleton, duration, loop, span or motions[0].span, evaluate, trace, {d: np.concatenate(v + [grid]) for d, v in by_dof.items()}, {"weights": weights})
 
 
 def layer(base: MotionIR, additive: MotionIR, *, weight: float = 1.0, reference: str = "first", name: str = "", span: Span | None = None) -> ComposedMotionIR:
@@ -596,7 +608,7 @@ def layer(base: MotionIR, additive: MotionIR, *, weight: float = 1.0, reference:
         for dof, tm in dof_times(m).items():
             by_dof.setdefault(dof, []).append(tm)
     grid = _grid(0.0, base.duration)
-    return _composed(name or f"{base.name}_layered", "layer", (base, additive), skeleton, base.duration, base.loop, span or base.span, evaluate, trace, {d: np.concatenate(v + [grid]) for d, v in by_dof.items()})
+    return _composed(name or f"{base.name}_layered", "layer", (base, additive), skeleton, base.duration, base.loop, span or base.span, evaluate, trace, {d: np.concatenate(v + [grid]) for d, v in by_dof.items()}, {"weight": weight, "reference": reference})
 
 
 def subtree_dofs(skeleton, joint: str) -> np.ndarray:
@@ -637,10 +649,10 @@ def mask(base: MotionIR, parts: list[tuple[MotionIR, str]], *, name: str = "", s
         for dof, tm in dof_times(motions[k]).items():
             if owner[dof] == k:
                 by_dof[dof] = tm
-    return _composed(name or f"{base.name}_masked", "mask", motions, skeleton, duration, loop, span or base.span, evaluate, trace, by_dof)
+    return _composed(name or f"{base.name}_masked", "mask", motions, skeleton, duration, loop, span or base.span, evaluate, trace, by_dof, {"joints": [j for _, j in parts]})
 
 
-def _warp(a: MotionIR, operation: str, duration: float, loop: bool, to_source, times_by_dof, name: str, span) -> ComposedMotionIR:
+def _warp(a: MotionIR, operation: str, duration: float, loop: bool, to_source, times_by_dof, name: str, span, options=None) -> ComposedMotionIR:
     """A time warp: the result at t is ``a`` at to_source(t)."""
 
     def evaluate(t):
@@ -649,7 +661,7 @@ def _warp(a: MotionIR, operation: str, duration: float, loop: bool, to_source, t
     def trace(t):
         return _trace(a, to_source(t))
 
-    return _composed(name or f"{a.name}_{operation}", operation, (a,), a.skeleton, duration, loop, span or a.span, evaluate, trace, times_by_dof)
+    return _composed(name or f"{a.name}_{operation}", operation, (a,), a.skeleton, duration, loop, span or a.span, evaluate, trace, times_by_dof, options)
 
 
 def speed(a: MotionIR, factor: float, *, name: str = "", span: Span | None = None) -> ComposedMotionIR:
@@ -658,7 +670,7 @@ def speed(a: MotionIR, factor: float, *, name: str = "", span: Span | None = Non
     if not factor > 0.0:
         raise CompositionError(f"a speed factor must be positive, not {factor:g}")
     by_dof = {d: t / factor for d, t in dof_times(a).items()}
-    return _warp(a, "speed", a.duration / factor, a.loop, lambda t: t * factor, by_dof, name, span)
+    return _warp(a, "speed", a.duration / factor, a.loop, lambda t: t * factor, by_dof, name, span, {"factor": factor})
 
 
 def reverse(a: MotionIR, *, name: str = "", span: Span | None = None) -> ComposedMotionIR:
@@ -678,7 +690,7 @@ def trim(a: MotionIR, start: float, end: float, *, name: str = "", span: Span | 
     for dof, t in dof_times(a).items():
         inside = _periodic_copies(t, a.duration, start, end) if a.loop else t[(t >= start) & (t <= end)]
         by_dof[dof] = np.concatenate([inside - start, [0.0, end - start]])
-    return _warp(a, "trim", end - start, False, lambda t: t + start, by_dof, name, span)
+    return _warp(a, "trim", end - start, False, lambda t: t + start, by_dof, name, span, {"start": start, "end": end})
 
 
 def offset(a: MotionIR, shift: float, *, name: str = "", span: Span | None = None) -> ComposedMotionIR:
@@ -689,11 +701,11 @@ def offset(a: MotionIR, shift: float, *, name: str = "", span: Span | None = Non
     d = a.duration
     if a.loop:
         by_dof = {dof: np.concatenate([sampling.fold_times(t + shift, d), [0.0, d]]) for dof, t in dof_times(a).items()}
-        return _warp(a, "offset", d, True, lambda t: t - shift, by_dof, name, span)
+        return _warp(a, "offset", d, True, lambda t: t - shift, by_dof, name, span, {"shift": shift})
     if shift < 0.0:
         raise CompositionError(f"a motion that does not loop can only be offset later, not by {shift:g} s (trim it instead)")
     by_dof = {dof: np.concatenate([t + shift, [0.0]]) for dof, t in dof_times(a).items()}
-    return _warp(a, "offset", d + shift, False, lambda t: t - shift, by_dof, name, span)
+    return _warp(a, "offset", d + shift, False, lambda t: t - shift, by_dof, name, span, {"shift": shift})
 
 
 def mirror_map(skeleton) -> tuple[np.ndarray, np.ndarray]:
@@ -786,4 +798,6 @@ def lower_composition(motion, lower) -> ComposedMotionIR:
     result = build(motion.composition, True)
     if not isinstance(result, ComposedMotionIR):  # `from walk`: the same motion under a new name
         result = speed(result, 1.0, name=motion.name, span=motion.span)
-    return result
+    # The motion keeps its declaration's span (as a written motion does); the
+    # expression's own span is what diagnostics about the operation point at.
+    return dataclasses.replace(result, expression=motion.composition.span)

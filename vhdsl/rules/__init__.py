@@ -26,6 +26,9 @@ RULE_MODULES = [
     "kinematics.profile",
     "kinematics.hanim_names",
     "motion.angular_speed",
+    "motion.seam_jump",
+    "motion.foot_sliding",
+    "motion.layer_limits",
     "style.unused_segment",
     "style.unused_site",
 ]

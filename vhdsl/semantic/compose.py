@@ -285,8 +285,9 @@ class CompositionBuilder:
             at = float(times[np.argmax(total <= 0.0)])
             self.error("VH460", f"the blend weights are all 0 at {at:g} s", node.span, help="give some motion a weight above 0 at every time")
             return None
-        loop = all(o.loop for o in operands) and len({o.duration for o in operands}) == 1
-        return Composition("blend", node.span, operands, options={"weights": weights}, duration=duration, loop=loop)
+        keyed = [float(w[0][-1]) for w in weights if isinstance(w, tuple)]
+        loop = all(o.loop for o in operands) and len({o.duration for o in operands}) == 1 and not keyed
+        return Composition("blend", node.span, operands, options={"weights": weights}, duration=max([duration] + keyed), loop=loop)
 
     def _weight_keys(self, keys: list[ast.WeightKey], duration: float):
         times, values = [], []
