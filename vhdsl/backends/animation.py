@@ -212,11 +212,16 @@ def animate(motion, fps: float | None = None) -> MotionKeys:
         has_translation = any(kinds[d] == "translation" for d in dofs)
         plans.append((joint, times, has_rotation, has_translation))
 
-    can_be_exact = motion.interpolation in ("linear", "slerp") and duration > 0.0
+    # A composed motion (vhdsl.ir.compose) is tried too: its candidate keys are its
+    # operands' keys carried through, and the check below decides joint by joint.
+    can_be_exact = motion.interpolation in ("linear", "slerp", "composed") and duration > 0.0
     exact_times: dict[int, np.ndarray] = {}
     evaluated = (np.zeros(0), {})  # (times, local transforms there) to reuse
     if can_be_exact and plans:
-        exact_times = _exact_by_structure(skeleton, motion, poses, plans, dof_times, duration)
+        # The structural shortcut trusts linear tracks; a composed motion's operands may
+        # be splines, so its joints always go through the evaluated check.
+        if motion.interpolation != "composed":
+            exact_times = _exact_by_structure(skeleton, motion, poses, plans, dof_times, duration)
         rest = [p for p in plans if p[0].index not in exact_times]
         if rest:
             checked, evaluated = _exact_keys(skeleton, poses, rest, duration, pos_tol)
