@@ -267,6 +267,15 @@ def _quaternions(group: _Group, angles: np.ndarray) -> np.ndarray:
     return rot.matrix_to_quaternion(rot.dof_rotation(group.axes, angles))
 
 
+def _differs(rows: list[np.ndarray]) -> np.ndarray:
+    """(N,) True where any of the (N, k) arrays differs from the first."""
+    first = rows[0]
+    out = np.zeros(len(first), dtype=bool)
+    for other in rows[1:]:
+        out |= np.any(other != first, axis=1)
+    return out
+
+
 def blend_poses(skeleton, poses: list[np.ndarray], weights: np.ndarray) -> np.ndarray:
     """Mix M poses ((N, D) each) with weights (N, M) summing to 1 per row."""
     weights = np.asarray(weights, dtype=float)
@@ -275,37 +284,49 @@ def blend_poses(skeleton, poses: list[np.ndarray], weights: np.ndarray) -> np.nd
         out += weights[:, k : k + 1] * pose  # the linear mix: final for linear DOFs, a reference for the rest
     groups, _ = _groups(skeleton)
     for group in groups:
-        quats = [_quaternions(group, pose[:, group.dofs]) for pose in poses]
+        # Only the frames where the operands' orientations differ need the sphere (the
+        # rest mix equal values: the linear mix is exact there).
+        rows = _differs([pose[:, group.dofs] for pose in poses])
+        if not rows.any():
+            continue
+        w = weights[rows]
+        quats = [_quaternions(group, pose[rows][:, group.dofs]) for pose in poses]
         if len(poses) == 2:
             # Two motions: the slerp by the second weight, on the geodesic.
-            total = rot.slerp(quats[0], quats[1], weights[:, 1])
+            total = rot.slerp(quats[0], quats[1], w[:, 1])
         else:
             total = np.zeros_like(quats[0])
             for k, q in enumerate(quats):
                 # q and −q are one rotation: take each on the first one's hemisphere,
                 # so that the normalised weighted sum mixes the short way round.
                 sign = np.where(np.sum(q * quats[0], axis=-1, keepdims=True) < 0.0, -1.0, 1.0)
-                total += weights[:, k : k + 1] * sign * q
+                total += w[:, k : k + 1] * sign * q
             norm = np.linalg.norm(total, axis=-1, keepdims=True)
             total = np.where(norm > 1e-12, total / np.where(norm > 1e-12, norm, 1.0), quats[0])
-        out[:, group.dofs] = _decompose(group, rot.quaternion_to_matrix(total), out[:, group.dofs])
+        block = out[rows][:, group.dofs]
+        out[np.ix_(rows, group.dofs)] = _decompose(group, rot.quaternion_to_matrix(total), block)
     return out
 
 
 def layer_poses(skeleton, base: np.ndarray, additive: np.ndarray, reference: np.ndarray, weight: float) -> np.ndarray:
-    """base ⊕ weight·(additive ⊖ reference), all (N, D) (reference may be (D,))."""
+    """base ⊕ weight·(additive ⊖ reference), (N, D) each (reference may be (D,))."""
     reference = np.broadcast_to(reference, additive.shape)
     out = base + weight * (additive - reference)
     groups, _ = _groups(skeleton)
     for group in groups:
-        qb = _quaternions(group, base[:, group.dofs])
-        qa = _quaternions(group, additive[:, group.dofs])
-        qr = _quaternions(group, reference[:, group.dofs])
+        # Where the additive is at its reference the delta is the identity: base as is.
+        rows = _differs([reference[:, group.dofs], additive[:, group.dofs]])
+        out[np.ix_(~rows, group.dofs)] = base[np.ix_(~rows, group.dofs)]
+        if not rows.any():
+            continue
+        qb = _quaternions(group, base[rows][:, group.dofs])
+        qa = _quaternions(group, additive[rows][:, group.dofs])
+        qr = _quaternions(group, reference[rows][:, group.dofs])
         delta = rot.quaternion_multiply(qr * np.array([1.0, -1.0, -1.0, -1.0]), qa)  # R_refᵀ R_add
         identity = np.broadcast_to(np.array([1.0, 0.0, 0.0, 0.0]), delta.shape)
         scaled = rot.slerp(identity, delta, np.full(len(delta), float(weight)))
         total = rot.quaternion_multiply(qb, scaled)
-        out[:, group.dofs] = _decompose(group, rot.quaternion_to_matrix(total), out[:, group.dofs])
+        out[np.ix_(rows, group.dofs)] = _decompose(group, rot.quaternion_to_matrix(total), out[rows][:, group.dofs])
     return out
 
 
@@ -375,11 +396,14 @@ def root_frame(skeleton) -> RootFrame:
     )
 
 
-def root_pose(frame: RootFrame, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(positions (N, 3), rotations (N, 3, 3)) of the root in the world."""
+def root_pose(frame: RootFrame, values: np.ndarray, rotations: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
+    """(positions (N, 3), rotations (N, 3, 3) or None) of the root in the world."""
     p = frame.offset + (values[:, frame.translations] @ frame.t_axes) @ frame.rest.T
-    r = frame.rest @ rot.dof_rotation(frame.r_axes, values[:, frame.rotations]) if len(frame.rotations) else np.broadcast_to(frame.rest, (len(values), 3, 3))
-    return p, r
+    if not rotations:
+        return p, None
+    if not len(frame.rotations):
+        return p, np.broadcast_to(frame.rest, (len(values), 3, 3))
+    return p, np.einsum("ij,njk->nik", frame.rest, rot.dof_rotation(frame.r_axes, values[:, frame.rotations]))
 
 
 def heading(rotations: np.ndarray) -> np.ndarray:
@@ -388,25 +412,33 @@ def heading(rotations: np.ndarray) -> np.ndarray:
     return np.arctan2(f[..., 0], f[..., 2])
 
 
-def carry_root(frame: RootFrame, values: np.ndarray, turn, shift) -> np.ndarray:
+def carry_root(frame: RootFrame, values: np.ndarray, turn, shift, *, inplace: bool = False) -> np.ndarray:
     """``values`` with the root's world transform premultiplied by [RotY(turn) | shift]
-    (turn (N,) or scalar rad, shift (N, 3) or (3,) m, horizontal)."""
+    (turn (N,) or scalar rad, shift (N, 3) or (3,) m, horizontal). ``inplace`` reuses
+    ``values`` (the caller's own fresh array)."""
     n = len(values)
-    turn = np.broadcast_to(np.asarray(turn, dtype=float), (n,))
-    shift = np.broadcast_to(np.asarray(shift, dtype=float), (n, 3))
-    out = values.copy()
-    p, r = root_pose(frame, values)
-    yaw = _rot_y(turn)
-    moved = np.einsum("nij,nj->ni", yaw, p) + shift
+    turn = np.asarray(turn, dtype=float)
+    turning = bool(np.any(turn != 0.0))
+    out = values if inplace else values.copy()
+    p, _ = root_pose(frame, values, rotations=False)
+    if turning:
+        yaw = _rot_y(np.broadcast_to(turn, (n,)))
+        moved = np.einsum("nij,nj->ni", yaw, p) + shift
+    else:
+        moved = p + shift
     local = (moved - frame.offset) @ frame.rest  # restᵀ (p' − offset), row-wise
-    out[:, frame.translations] = np.linalg.lstsq(frame.t_axes.T, local.T, rcond=None)[0].T
-    if np.any(turn != 0.0) and len(frame.rotations):
+    # Least squares on the translation axes, solved once for all frames (exact when
+    # they span what the carry moves: x and z).
+    solve = np.linalg.pinv(frame.t_axes.T)  # (n_t, 3)
+    out[:, frame.translations] = local @ solve.T
+    if turning and len(frame.rotations):
+        angles = values[:, frame.rotations]
         if len(frame.rotations) == 1:
             sign = float(np.sign((frame.rest @ frame.r_axes[0]) @ UP))
-            out[:, frame.rotations[0]] = values[:, frame.rotations[0]] + sign * turn
+            out[:, frame.rotations[0]] = angles[:, 0] + sign * np.broadcast_to(turn, (n,))
         else:
-            turned = np.einsum("ji,njk,kl->nil", frame.rest, yaw, frame.rest) @ rot.dof_rotation(frame.r_axes, values[:, frame.rotations])
-            out[:, frame.rotations] = rot.euler_from_matrix(turned, frame.r_axes, frame.limits, values[:, frame.rotations])
+            turned = np.einsum("ji,njk,kl->nil", frame.rest, yaw, frame.rest) @ rot.dof_rotation(frame.r_axes, angles)
+            out[:, frame.rotations] = rot.euler_from_matrix(turned, frame.r_axes, frame.limits, angles)
     return out
 
 
@@ -505,7 +537,7 @@ def repeat(a: MotionIR, count: int, *, stride=None, carry: str = "all", name: st
     def cycle(tau):
         values = a.values_at(tau)
         if np.any(stride != 0.0):
-            values = carry_root(frame, values, 0.0, stride[None, :] * (tau / d if d > 0 else 0.0)[:, None])
+            values = carry_root(frame, values, 0.0, stride[None, :] * (tau / d if d > 0 else 0.0)[:, None], inplace=True)
         return values
 
     start, end = cycle(np.array([0.0]))[0], cycle(np.array([d]))[0]
@@ -516,12 +548,20 @@ def repeat(a: MotionIR, count: int, *, stride=None, carry: str = "all", name: st
     shifts = np.zeros((count, 3))
     for k in range(1, count):  # one step per cycle: H_k = H_{k-1} ∘ C
         shifts[k] = _rot_y(turns[k - 1]) @ shift + shifts[k - 1]
+    moves = turn != 0.0 or np.any(shifts != 0.0) or np.any(stride != 0.0)
 
     def evaluate(t):
         k = np.clip(np.floor(t / d).astype(np.int64), 0, count - 1) if d > 0 else np.zeros(len(t), dtype=np.int64)
         tau = t - k * d
-        values = cycle(tau)
-        return carry_root(frame, values, turns[k], shifts[k]) if (turn != 0.0 or np.any(shifts != 0.0)) else values
+        values = a.values_at(tau)
+        if not moves:
+            return values
+        # Cycle k: [RotY(k δ) | s_k] applied to the cycle with its stride, in one step:
+        # RotY(k δ)(p + stride τ/d) + s_k.
+        within = stride[None, :] * (tau / d if d > 0 else np.zeros_like(tau))[:, None]
+        if turn != 0.0:
+            within = np.einsum("nij,nj->ni", _rot_y(turns[k]), within)
+        return carry_root(frame, values, turns[k], shifts[k] + within, inplace=True)
 
     def trace(t):
         k = np.clip(np.floor(t / d).astype(np.int64), 0, count - 1) if d > 0 else np.zeros(len(t), dtype=np.int64)

@@ -465,6 +465,7 @@ class MaskExpr(Node):
 MotionExpr = Union[MotionRef, SequenceExpr, MirrorExpr, ReverseExpr, SpeedExpr, TrimExpr, OffsetExpr, RepeatExpr, BlendExpr, LayerExpr, MaskExpr]
 for _node in (SequenceExpr, MirrorExpr, ReverseExpr, SpeedExpr, TrimExpr, OffsetExpr, RepeatExpr, BlendItem, LayerExpr, MaskPart, MaskExpr):
     _node.model_rebuild()
+del _node
 
 
 class FromDecl(Node):

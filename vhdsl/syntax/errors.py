@@ -27,6 +27,8 @@ TERMINAL_WORDS = {
     "LOOP": "`loop` or `once`",
     "ROOT": "`root`",
     "FRAME_TABLE": "a frame table `{| ... |}`",
+    "CARRY": "`all`, `position` or `none`",
+    "RELATIVE": "`first` or `rest`",
     "$END": "the end of the file",
 }
 

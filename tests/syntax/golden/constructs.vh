@@ -53,6 +53,16 @@ motion reach of Arm {
   key 2500 ms { l_clavicle.ty = +0.5 cm, l_shoulder.rz = 10 deg / 2 }
 }
 
+// The motion algebra: every form of `from EXPR`.
+motion composed of Arm {
+  from reach then mirror captured speed 80 % crossfade 0.3 s carry position
+    then reverse (reach repeat 2 stride (0, 0, 1) m carry none) trim 10 % to 2 s offset 0.2 s
+    then blend(reach 30 %, captured { 0 s = 1, 1 s = 0, }, reach)
+    then layer(reach, captured weight 50 % relative rest) then layer(reach, captured relative first)
+    then mask(reach, captured on l_elbow, reach on l_shoulder,)
+    then (reach then captured carry all);
+}
+
 motion captured of Arm {
   once
   interpolate step
@@ -63,3 +73,4 @@ motion captured of Arm {
     -11.5  -0.52
   |}
 }
+
