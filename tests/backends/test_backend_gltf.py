@@ -50,7 +50,7 @@ def sample_times(duration: float, loop: bool) -> list[float]:
 
 def _cases():
     """(source file, skeleton, [(motion, duration, loop)]) for every file's own
-    skeletons and motions."""
+    skeletons and the skeletons of its own motions, with all their motions."""
     import vhdsl
 
     out = []
@@ -59,7 +59,10 @@ def _cases():
         local = [model.motion(n) for n in model.motion_names if n in model.program.local_motions]
         skeletons = list(dict.fromkeys([m.skeleton.name for m in local] + list(model.program.local_skeletons)))
         for name in skeletons:
-            motions = [(m.name, float(m.duration), bool(m.loop)) for m in local if m.skeleton.name == name]
+            # What --all-motions writes: every motion of the skeleton, the file's own
+            # first, then those of used modules (examples/composition.vh uses the walk).
+            every = [model.motion(n) for n in model.motion_names]
+            motions = [(m.name, float(m.duration), bool(m.loop)) for m in every if m.skeleton.name == name]
             out.append((path, name, motions))
     return out
 

@@ -114,7 +114,7 @@ def sample_times(motion, fps: float | None = None) -> np.ndarray:
     if motion.duration <= 0:
         return np.zeros(1)
     if fps is None:
-        fps = motion.rate if motion.keys is None else 200.0
+        fps = motion.rate if motion.keys is None and motion.rate else 200.0  # a composed motion has neither
     fps = min(fps, (MAX_SAMPLES - 1) / motion.duration)
     t = np.linspace(0.0, motion.duration, int(np.floor(motion.duration * fps + 1e-9)) + 1)
     if motion.keys is not None:
