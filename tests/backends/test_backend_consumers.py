@@ -92,7 +92,7 @@ def _cases():
         if local:
             for name in local:
                 m = model.motion(name)
-                step = 1.0 / m.rate if m.keys is None else m.duration / round(m.duration * HANIM_MOTION_FPS)
+                step = 1.0 / m.rate if m.keys is None and m.rate else m.duration / round(m.duration * HANIM_MOTION_FPS)  # a composed motion: neither keys nor a rate
                 out.append((path, name, m.skeleton.name, m.duration, m.loop, step))
         else:
             for name in model.program.local_skeletons:
