@@ -26,6 +26,7 @@ RULE_MODULES = [
     "kinematics.profile",
     "kinematics.hanim_names",
     "motion.angular_speed",
+    "motion.limits_between_keys",
     "motion.seam_jump",
     "motion.foot_sliding",
     "motion.layer_limits",
