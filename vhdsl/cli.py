@@ -25,12 +25,21 @@ def _version() -> str:
 
 
 def print_diagnostics(diagnostics, sources, fmt: str, stream=None) -> None:
-    from vhdsl.diagnostics.render import RENDERERS
+    """Render ``diagnostics`` in ``fmt`` to ``stream`` (stderr by default). The human
+    formats show at most the per-file limit of :mod:`vhdsl.diagnostics.render` and a
+    summary line of the rest; ``json`` and ``sarif`` always carry all of them."""
+    from vhdsl.diagnostics.render import RENDERERS, hidden_summary, limit_per_file
 
     stream = stream or sys.stderr
+    hidden = {}
+    diagnostics = list(diagnostics)
+    if fmt not in ("json", "sarif"):
+        diagnostics, hidden = limit_per_file(diagnostics)
     if diagnostics or fmt == "json":
-        text = RENDERERS[fmt](list(diagnostics), sources)
+        text = RENDERERS[fmt](diagnostics, sources)
         stream.write(text if text.endswith("\n") or not text else text + "\n")
+    if hidden:
+        sys.stderr.write(hidden_summary(hidden))
 
 
 def exit_for(diagnostics) -> int:
@@ -76,7 +85,7 @@ def analyze_path(path: str, params):
 
     if not Path(path).is_file():
         why = "is a folder" if Path(path).is_dir() else "does not exist"
-        return None, [diagnostic("VH901", f"cannot read `{path}`: it {why}", None)], {}
+        return None, [diagnostic("VH901", f"cannot read `{path}`: it {why}", None, help="give the path of a .vh file")], {}
     return analyze_file(path, params)
 
 
@@ -109,7 +118,7 @@ def read_source(path: str):
     try:
         data = Path(path).read_bytes()
     except OSError as error:
-        return None, diagnostic("VH901", f"cannot read `{path}`: {error.strerror or error}", None)
+        return None, diagnostic("VH901", f"cannot read `{path}`: {error.strerror or error}", None, help="check that the file exists and can be read")
     try:
         return SourceFile(path, data.decode("utf-8"), data), None
     except UnicodeDecodeError as error:

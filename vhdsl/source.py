@@ -4,7 +4,7 @@ A :class:`Span` is a half-open byte range ``[start, end)`` into the UTF-8 encodi
 one :class:`SourceFile`. Spans stay byte offsets through every stage; they become
 ``line:column`` only when a diagnostic is printed (:meth:`SourceFile.location`).
 Columns are 1-based and count characters (code points), not bytes, so a caret lines
-up under non-ASCII names in a terminal.
+up under non-ASCII names in a terminal. Lines end at LF, CRLF or a CR alone.
 """
 
 from __future__ import annotations
@@ -13,6 +13,27 @@ import bisect
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NamedTuple
+
+
+def printable_path(path: str) -> str:
+    """``path`` as it may be printed anywhere — a terminal, a VRML or XML comment, JSON:
+    control characters (newline, tab, escape, DEL, C1) become ``\\xNN`` / ``\\uNNNN``
+    escapes, and bytes that are not UTF-8 (which Python keeps as lone surrogates) become
+    ``\\xNN``. An ordinary path comes back unchanged."""
+    if path.isprintable():
+        return path
+    out = []
+    for c in path:
+        code = ord(c)
+        if 0xDC80 <= code <= 0xDCFF:  # an undecodable byte, kept by surrogateescape
+            out.append(f"\\x{code - 0xDC00:02x}")
+        elif c.isprintable() or c == " ":
+            out.append(c)
+        elif code < 0x100:
+            out.append(f"\\x{code:02x}")
+        else:
+            out.append(f"\\u{code:04x}")
+    return "".join(out)
 
 
 class Span(NamedTuple):
@@ -93,14 +114,11 @@ class SourceFile:
 
     @property
     def line_starts(self) -> list[int]:
+        """Byte offsets of the line starts. LF, CRLF and a CR alone each end a line."""
         if self._line_starts is None:
-            starts = [0]
-            find = self.data.find
-            i = find(b"\n")
-            while i >= 0:
-                starts.append(i + 1)
-                i = find(b"\n", i + 1)
-            self._line_starts = starts
+            import re
+
+            self._line_starts = [0] + [m.end() for m in re.finditer(rb"\r\n?|\n", self.data)]
         return self._line_starts
 
     def line_index(self, offset: int) -> int:

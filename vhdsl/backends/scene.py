@@ -79,10 +79,14 @@ def bone_scale(length: float, style: str) -> np.ndarray:
 
 
 def display_path(path: str) -> str:
-    """A source path as written into output (see the module docstring)."""
+    """A source path as written into output (see the module docstring), with control
+    characters and undecodable bytes escaped (:func:`vhdsl.source.printable_path`) so
+    that it can stand in a comment or a string."""
+    from vhdsl.source import printable_path
+
     if os.path.isabs(path):
-        return os.path.basename(path)
-    return path.replace(os.sep, "/")
+        return printable_path(os.path.basename(path))
+    return printable_path(path.replace(os.sep, "/"))
 
 
 class Locator:
@@ -107,8 +111,9 @@ class Locator:
             if data is None:
                 self._lines[path] = None
             else:
-                newlines = np.flatnonzero(np.frombuffer(data, dtype=np.uint8) == 10) + 1
-                self._lines[path] = [0] + newlines.tolist()
+                from vhdsl.source import SourceFile
+
+                self._lines[path] = SourceFile(path, "", data).line_starts
         return self._lines[path]
 
     def where(self, span) -> str:

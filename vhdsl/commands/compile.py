@@ -17,7 +17,7 @@ def register(sub) -> None:
         ),
     )
     p.add_argument("file", metavar="FILE")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file; its extension picks the target unless --target is given")
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file (- for standard output); its extension picks the target unless --target is given")
     p.add_argument("--target", choices=["vrml97", "x3d", "x3dv", "gltf", "glb", "mjcf"], help="vrml97 (.wrl), x3d (.x3d, XML), x3dv (.x3dv, classic encoding), gltf (.gltf, JSON), glb (.glb, binary glTF) or mjcf (MuJoCo XML; give it for a .xml)")
     which = p.add_mutually_exclusive_group()
     which.add_argument("--motion", metavar="NAME", help="the motion to write (default: the file's first motion)")
@@ -44,6 +44,8 @@ def run(args) -> int:
     from vhdsl.backends.targets import SelectionError, emit_model, target_for
 
     target = args.target or target_for(args.output)
+    if target is None and args.output == "-":
+        raise UsageError("with `-o -` (standard output) give the target: --target vrml97, x3d, x3dv, gltf, glb or mjcf")
     if target is None:
         raise UsageError(f"cannot tell the target from `{args.output}`: name it .wrl, .x3d, .x3dv, .gltf or .glb, or give --target (mjcf for MuJoCo)")
     if args.x3d_version and target not in ("x3d", "x3dv"):
@@ -77,13 +79,17 @@ def run(args) -> int:
 
     if warnings:
         print_diagnostics(warnings, model.sources, args.format)
-    from vhdsl.files import write_atomic
+    from vhdsl.files import write_output
 
     try:
-        write_atomic(args.output, text if isinstance(text, bytes) else text.encode("utf-8"))
+        write_output(args.output, text if isinstance(text, bytes) else text.encode("utf-8"), inputs=[args.file, *model.sources])
     except OSError as error:
-        print_diagnostics([diagnostic("VH901", f"cannot write `{args.output}`: {error.strerror or error}", None)], {}, args.format)
+        print_diagnostics(
+            [diagnostic("VH901", f"cannot write `{args.output}`: {error.strerror or error}", None, help="choose an output path in a folder you can write")],
+            {},
+            args.format,
+        )
         return EXIT_FAILURE
-    if args.format == "text":
+    if args.format == "text" and args.output != "-":
         sys.stderr.write(f"vhc: wrote {args.output} ({target})\n")
     return EXIT_OK

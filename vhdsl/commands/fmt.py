@@ -44,14 +44,11 @@ def run(args) -> int:
     dry = args.check or args.diff
     for path in expand(args.paths):
         if path == "-":
-            from vhdsl.source import SourceFile
-
-            text = sys.stdin.read()
-            source, problem = SourceFile("<stdin>", text), None
+            source, problem = read_stdin()
         else:
             source, problem = read_source(path)
         if problem is not None:
-            print_diagnostics([problem], {path: source} if source else {}, "text")
+            print_diagnostics([problem], {source.path: source} if source else {}, "text")
             status = max(status, EXIT_FAILURE if problem.code == "VH901" else EXIT_ERRORS)
             continue
         formatted, diagnostics = format_source(source)
@@ -92,12 +89,28 @@ def run(args) -> int:
         try:
             write_atomic(path, formatted.encode("utf-8"))
         except OSError as error:
-            sys.stderr.write(f"error[VH901]: cannot write `{path}`: {error.strerror or error}\n")
+            sys.stderr.write(f"error[VH901]: cannot write `{path}`: {error.strerror or error}\n  = help: the file is left as it was\n")
             status = EXIT_FAILURE
     if not args.quiet and args.paths != ["-"]:
         verb = "would be reformatted" if dry else "reformatted"
         sys.stderr.write(f"vhc: {changed} file(s) {verb}, {unchanged} already formatted\n")
     return status
+
+
+def read_stdin():
+    """(SourceFile, problem) for standard input, read as bytes: VH005 when not UTF-8,
+    as for a file."""
+    from vhdsl.diagnostics import diagnostic
+    from vhdsl.source import SourceFile, Span
+
+    data = sys.stdin.buffer.read() if hasattr(sys.stdin, "buffer") else sys.stdin.read().encode("utf-8", "surrogateescape")
+    try:
+        return SourceFile("<stdin>", data.decode("utf-8"), data), None
+    except UnicodeDecodeError as error:
+        source = SourceFile("<stdin>", data.decode("utf-8", errors="replace"), data)
+        return source, diagnostic(
+            "VH005", "standard input is not valid UTF-8", Span("<stdin>", error.start, error.end), label="invalid byte", help="give the text as UTF-8"
+        )
 
 
 def expand(paths: list[str]) -> list[str]:

@@ -53,7 +53,7 @@ def _codes(values: list[str] | None) -> list[str] | None:
 def run(args) -> int:
     from pathlib import Path
 
-    from vhdsl.diagnostics.render import RENDERERS
+    from vhdsl.diagnostics.render import RENDERERS, hidden_summary, limit_per_file
     from vhdsl.rules.config import ConfigError, check_selector, load_config
     from vhdsl.rules.runner import ProgressBar, collect_files, lint_paths
 
@@ -94,7 +94,12 @@ def run(args) -> int:
             progress.close()
 
     diagnostics = result.diagnostics
-    text = RENDERERS[fmt](diagnostics, result.sources) if (diagnostics or fmt in ("json", "sarif")) else ""
+    # People's formats show the first diagnostics of each file and count the rest;
+    # JSON and SARIF, for tools, carry every one. The counts below stay complete.
+    shown, hidden = (diagnostics, {}) if fmt in ("json", "sarif") else limit_per_file(diagnostics)
+    text = RENDERERS[fmt](shown, result.sources) if (shown or fmt in ("json", "sarif")) else ""
+    if hidden:
+        sys.stderr.write(hidden_summary(hidden))
     if args.output:
         try:
             Path(args.output).write_text(text, encoding="utf-8")

@@ -11,7 +11,7 @@ import json
 import unicodedata
 
 from vhdsl.diagnostics.model import Diagnostic
-from vhdsl.source import SourceFile, Span
+from vhdsl.source import SourceFile, Span, printable_path
 
 
 def _position(span: Span | None, sources: dict[str, SourceFile]):
@@ -28,27 +28,93 @@ def _width(text: str) -> int:
     return sum(2 if unicodedata.east_asian_width(c) in "WF" else 1 for c in text)
 
 
+#: A source line longer than this many bytes is shown cut to a window around the span.
+LONG_LINE = 160
+_CONTEXT = 60  # bytes kept before the span (and after it, up to LONG_LINE in all)
+
+
+def _boundary(data: bytes, offset: int) -> int:
+    """``offset`` moved back to the start of the UTF-8 character it falls in."""
+    while 0 < offset < len(data) and 0x80 <= data[offset] < 0xC0:
+        offset -= 1
+    return offset
+
+
 def _underline(source: SourceFile, span: Span, char: str) -> tuple[int, str, str]:
-    """(line, source line, marker line) for the first line of ``span``."""
-    line, _ = source.location(span.start)
-    text = source.line_text(line)
-    line_start = source.line_starts[line - 1]
-    before = source.data[line_start : span.start].decode("utf-8", errors="replace")
-    end = min(span.end, line_start + len(text.encode("utf-8")))
-    inside = source.data[span.start : max(end, span.start)].decode("utf-8", errors="replace")
-    pad = "".join("\t" if c == "\t" else " " * _width(c) for c in before)
+    """(line, source line, marker line) for the first line of ``span``. A line longer
+    than :data:`LONG_LINE` bytes is cut around the span, with ``…`` where it was cut,
+    so a diagnostic on a 1 MB line stays one screen wide."""
+    line = source.line_index(span.start) + 1
+    starts = source.line_starts
+    line_start = starts[line - 1]
+    line_end = starts[line] if line < len(starts) else len(source.data)
+    data = source.data
+    while line_end > line_start and data[line_end - 1] in b"\r\n":
+        line_end -= 1
+    first, last = line_start, line_end
+    if line_end - line_start > LONG_LINE:
+        first = _boundary(data, max(line_start, span.start - _CONTEXT))
+        last = _boundary(data, min(line_end, max(first + LONG_LINE, min(span.end, span.start + LONG_LINE) + _CONTEXT)))
+    text = data[first:last].decode("utf-8", errors="replace")
+    before = data[first : span.start].decode("utf-8", errors="replace")
+    end = min(span.end, last)
+    inside = data[span.start : max(end, span.start)].decode("utf-8", errors="replace")
+    lead = "…" if first > line_start else ""
+    text = lead + text + ("…" if last < line_end else "")
+    pad = " " * len(lead) + "".join("\t" if c == "\t" else " " * _width(c) for c in before)
     return line, text, pad + char * max(1, _width(inside))
+
+
+#: At most this many diagnostics are printed per file in the text, concise and GitHub
+#: formats (``VHC_MAX_DIAGNOSTICS`` changes it, 0 = no limit); a summary line counts the
+#: rest. The JSON and SARIF formats, read by tools, always carry every diagnostic.
+MAX_PER_FILE = 200
+
+
+def max_per_file() -> int:
+    import os
+
+    value = os.environ.get("VHC_MAX_DIAGNOSTICS", "")
+    return int(value) if value.isdigit() else MAX_PER_FILE
+
+
+def limit_per_file(diagnostics: list[Diagnostic], limit: int | None = None) -> tuple[list[Diagnostic], dict[str, int]]:
+    """(the first ``limit`` diagnostics of each file, {file: how many were left out}).
+    Diagnostics without a span count as the file ``""``; order is kept."""
+    limit = max_per_file() if limit is None else limit
+    if not limit or len(diagnostics) <= limit:
+        return list(diagnostics), {}
+    seen: dict[str, int] = {}
+    shown, hidden = [], {}
+    for d in diagnostics:
+        path = d.span.path if d.span else ""
+        seen[path] = seen.get(path, 0) + 1
+        if seen[path] <= limit:
+            shown.append(d)
+        else:
+            hidden[path] = hidden.get(path, 0) + 1
+    return shown, hidden
+
+
+def hidden_summary(hidden: dict[str, int], limit: int | None = None) -> str:
+    """One line per file whose diagnostics were cut (empty when none were)."""
+    limit = max_per_file() if limit is None else limit
+    return "".join(
+        f"vhc: {n} more diagnostic(s) in {printable_path(path) or 'the command'} not shown "
+        f"(the first {limit} per file are; VHC_MAX_DIAGNOSTICS=0 shows all)\n"
+        for path, n in hidden.items()
+    )
 
 
 def render_text(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> str:
     """rustc-style: header, ``--> file:line:col``, the line, the span underlined, help."""
     out: list[str] = []
     for d in diagnostics:
-        out.append(f"{d.severity.value}[{d.code}]: {d.message}")
+        out.append(f"{d.severity.value}[{d.code}]: {printable_path(d.message)}")
         source = sources.get(d.span.path) if d.span else None
         if d.span is None or source is None:
             if d.span is not None:
-                out.append(f"  --> {d.span.path}")
+                out.append(f"  --> {printable_path(d.span.path)}")
             if d.help:
                 out.append(f"  = help: {d.help}")
             out.append("")
@@ -57,7 +123,7 @@ def render_text(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -
         lines = [source.location(s.start)[0] for s, _, _ in rows]
         gutter = " " * len(str(max(lines)))
         line, col = source.location(d.span.start)
-        out.append(f"{gutter}--> {d.span.path}:{line}:{col}")
+        out.append(f"{gutter}--> {printable_path(d.span.path)}:{line}:{col}")
         out.append(f"{gutter} |")
         printed_line = None
         for s, char, message in sorted(rows, key=lambda r: (source.location(r[0].start)[0], r[1] != "^", r[0].start)):
@@ -69,7 +135,7 @@ def render_text(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -
         for l in d.labels:
             if l.span.path != d.span.path and l.span.path in sources:
                 n, c = sources[l.span.path].location(l.span.start)
-                out.append(f"{gutter} = note: {l.message} at {l.span.path}:{n}:{c}")
+                out.append(f"{gutter} = note: {l.message} at {printable_path(l.span.path)}:{n}:{c}")
         if d.help:
             out.append(f"{gutter} = help: {d.help}")
         out.append("")
@@ -81,8 +147,9 @@ def render_concise(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]
     out = []
     for d in diagnostics:
         pos = _position(d.span, sources)
-        where = f"{d.span.path}:{pos[0]}:{pos[1]}" if pos else (d.span.path if d.span else "vhc")
-        out.append(f"{where}: {d.severity.value}[{d.code}] {d.message}")
+        path = printable_path(d.span.path) if d.span else ""
+        where = f"{path}:{pos[0]}:{pos[1]}" if pos else (path or "vhc")
+        out.append(f"{where}: {d.severity.value}[{d.code}] {printable_path(d.message)}")
     return "\n".join(out) + ("\n" if out else "")
 
 
@@ -94,10 +161,10 @@ def to_dict(d: Diagnostic, sources: dict[str, SourceFile]) -> dict:
         "code": d.code,
         "name": CODES[d.code].name if d.code in CODES else d.code,
         "severity": d.severity.value,
-        "message": d.message,
+        "message": printable_path(d.message),
     }
     if d.span is not None:
-        entry["path"] = d.span.path
+        entry["path"] = printable_path(d.span.path)
         pos = _position(d.span, sources)
         if pos:
             end = sources[d.span.path].location(d.span.end)
@@ -107,7 +174,7 @@ def to_dict(d: Diagnostic, sources: dict[str, SourceFile]) -> dict:
         entry["label"] = d.label
     if d.labels:
         entry["labels"] = [
-            {"path": l.span.path, "span": [l.span.start, l.span.end], "message": l.message} for l in d.labels
+            {"path": printable_path(l.span.path), "span": [l.span.start, l.span.end], "message": l.message} for l in d.labels
         ]
     if d.help:
         entry["help"] = d.help

@@ -9,6 +9,8 @@ as the workflow-command syntax requires (``%``, CR, LF; in properties also ``:``
 
 from __future__ import annotations
 
+from vhdsl.source import printable_path
+
 from vhdsl.diagnostics.model import Diagnostic, Severity
 from vhdsl.source import SourceFile
 
@@ -31,7 +33,7 @@ def render(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> str
         name = CODES[d.code].name if d.code in CODES else ""
         props = []
         if d.span is not None:
-            props.append(("file", d.span.path))
+            props.append(("file", printable_path(d.span.path)))
             source = sources.get(d.span.path)
             if source is not None:
                 line, col = source.location(d.span.start)

@@ -27,7 +27,8 @@ def artifact_location(path: str) -> dict:
     if Path(path).is_absolute():
         return {"uri": Path(path).as_uri()}
     posix = PurePosixPath(*Path(path).parts).as_posix()
-    return {"uri": quote(posix, safe="/"), "uriBaseId": "%SRCROOT%"}
+    # surrogateescape: a name with bytes that are not UTF-8 keeps them, percent-encoded.
+    return {"uri": quote(posix.encode("utf-8", "surrogateescape"), safe="/"), "uriBaseId": "%SRCROOT%"}
 
 
 def physical_location(span: Span, sources: dict[str, SourceFile]) -> dict:

@@ -56,8 +56,8 @@ def scan(data: bytes) -> tuple[list[Comment], bytearray]:
             mask[i : i + 3] = b"\x01\x01\x01"
             i += 3
         elif byte == 0x2F and i + 1 < n and data[i + 1] == 0x2F:  # //
-            end = data.find(b"\n", i)
-            end = n if end < 0 else end
+            # A line comment ends at LF or at CR (a CR-only file's line break).
+            end = _line_end(data, i)
             text = data[i:end].decode("utf-8", errors="replace").rstrip()
             comments.append(Comment(i, end, text))
             mask[i:end] = bytes([COMMENT]) * (end - i)
@@ -76,6 +76,12 @@ def scan(data: bytes) -> tuple[list[Comment], bytearray]:
         else:
             i += 1
     return comments, mask
+
+
+def _line_end(data: bytes, start: int) -> int:
+    """The offset of the first CR or LF at or after ``start`` (the end of the data if none)."""
+    ends = [e for e in (data.find(b"\n", start), data.find(b"\r", start)) if e >= 0]
+    return min(ends) if ends else len(data)
 
 
 def _string_end(data: bytes, start: int) -> int:

@@ -64,7 +64,7 @@ def collect_files(paths: list[str]) -> tuple[list[str], list[Diagnostic]]:
         elif path.is_file():
             add(path, raw)
         else:
-            problems.append(diagnostic("VH901", f"cannot read `{raw}`: it does not exist", None))
+            problems.append(diagnostic("VH901", f"cannot read `{raw}`: it does not exist", None, help="give a .vh file or a folder"))
     return files, problems
 
 

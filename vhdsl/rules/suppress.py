@@ -31,7 +31,7 @@ from vhdsl.source import SourceFile
 ALLOW = re.compile(r"//\s*vhc:\s*allow\b(.*)")
 # Strings, comments, frame tables and braces: what decides lines and blocks. Whatever
 # else is code. Tokens inside comments and strings are skipped as part of them.
-TOKENS = re.compile(r'"(?:[^"\\\n]|\\.)*"|//[^\n]*|/\*.*?\*/|\{\|.*?\|\}|[{}]', re.DOTALL)
+TOKENS = re.compile(r'"(?:[^"\\\n]|\\.)*"|//[^\r\n]*|/\*.*?\*/|\{\|.*?\|\}|[{}]', re.DOTALL)
 
 
 @dataclass(frozen=True)
@@ -52,6 +52,9 @@ def suppressions(source: SourceFile) -> list[Suppression]:
     text = source.text
     if "vhc:" not in text:
         return []
+    # Lines as SourceFile counts them: CRLF and a CR alone are line breaks too. Only
+    # line numbers leave this function, so the shorter text's offsets do no harm.
+    text = text.replace("\r\n", "\n").replace("\r", "\n")
     newlines = [i for i, c in enumerate(text) if c == "\n"]
 
     def line_of(offset: int) -> int:

@@ -73,7 +73,7 @@ class Loader:
             data = path.read_bytes()
         except OSError as error:
             reason = error.strerror or str(error)
-            self.report(diagnostic("VH901", f"cannot read `{display}`: {reason}", use_span))
+            self.report(diagnostic("VH901", f"cannot read `{display}`: {reason}", use_span, help="check that the file exists and can be read"))
             return None
         try:
             text = data.decode("utf-8")
@@ -173,6 +173,7 @@ class Loader:
                                 f"motion `{name}` is declared twice",
                                 item.name.span,
                                 labels=[Label(loaded.motions[name].name_span, "first declared here")],
+                                help="rename one of them: motions of one module need distinct names",
                             )
                         )
                         continue

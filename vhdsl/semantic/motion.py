@@ -50,7 +50,8 @@ class MotionBuilder:
                     "VH101",
                     f"skeleton `{skeleton.name}` has no joint `{ref.joint.value}`",
                     ref.joint.span,
-                    help=did_you_mean(ref.joint.value, [j.name for j in skeleton.joints]),
+                    help=did_you_mean(ref.joint.value, _suggester(skeleton))
+                    or f"the joints of `{skeleton.name}` are listed by `vhc info`; declare the joint or fix the name",
                 )
             )
             return None
@@ -164,6 +165,7 @@ class MotionBuilder:
                             "VH111",
                             f"a key time must be a time or a fraction of the cycle, not {units.kind_name(value.dim)}",
                             key.time.span,
+                            help="give the time in s or ms, or as a fraction of the cycle in % or cycle, e.g. `key 0.5 s` or `key 50 %`",
                         )
                     )
                 continue
@@ -334,7 +336,14 @@ class MotionBuilder:
             return None
         rows = values.shape[0]
         if rows == 0:
-            self.report(diagnostic("VH409", f"motion `{motion.name}` has an empty frame table", frames_decl.span))
+            self.report(
+                diagnostic(
+                    "VH409",
+                    f"motion `{motion.name}` has an empty frame table",
+                    frames_decl.span,
+                    help="write at least one row of values, one per channel, or remove the `frames` table",
+                )
+            )
             return None
         if values.shape[1] != len(names):
             self.report(
@@ -411,3 +420,19 @@ class MotionBuilder:
 
 def build_motion(decl: ast.MotionDecl, skeletons: dict[str, Skeleton], source: SourceFile, report) -> Motion | None:
     return MotionBuilder(decl, skeletons, source, report).build()
+
+
+def _suggester(skeleton):
+    """One did-you-mean index of a skeleton's joint names, built on first use (many
+    misspelt names in a motion are looked up against the same index)."""
+    from vhdsl.diagnostics.suggest import Suggester
+
+    found = _SUGGESTERS.get(id(skeleton))
+    if found is None or found[0] is not skeleton:
+        found = (skeleton, Suggester(j.name for j in skeleton.joints))
+        _SUGGESTERS.clear()  # keep one: a compile looks at one skeleton at a time
+        _SUGGESTERS[id(skeleton)] = found
+    return found[1]
+
+
+_SUGGESTERS: dict = {}

@@ -18,7 +18,7 @@ import numpy as np
 from vhdsl.diagnostics import Diagnostic, Label, diagnostic
 from vhdsl.semantic import units
 from vhdsl.semantic.model import AXES, Dof, Joint, Segment, Site, Skeleton
-from vhdsl.diagnostics.suggest import did_you_mean
+from vhdsl.diagnostics.suggest import Suggester, did_you_mean
 from vhdsl.semantic.units import ANGLE, LENGTH, MASS, NONE, Scope, Value
 from vhdsl.source import Span
 from vhdsl.syntax import ast
@@ -94,7 +94,7 @@ class SkeletonBuilder:
             name = param.name.value
             if name in self.scope.params:
                 self.report(
-                    diagnostic("VH102", f"parameter `{name}` is declared twice", param.name.span, label="again here")
+                    diagnostic("VH102", f"parameter `{name}` is declared twice", param.name.span, label="again here", help="remove one of them, or rename it")
                 )
                 continue
             value = self._eval(units.evaluate, param.default, self.scope)
@@ -105,7 +105,15 @@ class SkeletonBuilder:
                 value, where = self._override(name, value), None
             expected = {"height": LENGTH, "body_mass": MASS}.get(name)
             if expected is not None and value.dim != expected:
-                self.report(diagnostic("VH111", f"`{name}` must be {units.kind_name(expected)}, not {units.kind_name(value.dim)}", where))
+                unit = "m, e.g. 1.75 m" if expected == LENGTH else "kg, e.g. 70 kg"
+                self.report(
+                    diagnostic(
+                        "VH111",
+                        f"`{name}` must be {units.kind_name(expected)}, not {units.kind_name(value.dim)}",
+                        where,
+                        help=f"give `{name}` in {unit}",
+                    )
+                )
             elif expected is not None and value.si <= 0:
                 prefix = f"--param {name}: " if where is None else ""
                 self.report(diagnostic("VH112", f"{prefix}`{name}` must be positive", where, help="a body height or mass is a positive quantity"))
@@ -430,14 +438,16 @@ class SkeletonBuilder:
     def tree(self, joints: dict[str, Joint], decls: dict[str, ast.JointDecl]) -> list[Joint] | None:
         roots = [j for j in joints.values() if j.parent is None]
         ok = True
+        suggester = None
         for joint in joints.values():
             if joint.parent is not None and joint.parent not in joints:
+                suggester = suggester or Suggester(joints)
                 self.report(
                     diagnostic(
                         "VH101",
                         f"unknown parent joint `{joint.parent}`",
                         self._parent_span(joint, decls),
-                        help=did_you_mean(joint.parent, joints) or "the parent must be a joint of the same skeleton",
+                        help=did_you_mean(joint.parent, suggester) or "the parent must be a joint of the same skeleton",
                     )
                 )
                 ok = False
@@ -519,7 +529,8 @@ class SkeletonBuilder:
                     "VH101",
                     f"cannot mirror unknown joint `{decl.joint.value}`",
                     decl.joint.span,
-                    help=did_you_mean(decl.joint.value, joints),
+                    help=did_you_mean(decl.joint.value, joints)
+                    or "`mirror` copies a joint declared above it in this skeleton, with its subtree; name one with an l_ or r_ prefix",
                 )
             )
             return

@@ -124,7 +124,7 @@ def unit_value(unit: str, node: ast.Node, scope: Scope) -> Value:
             )
         )
     if value.dim != dim:
-        raise EvalError(_bad("VH111", f"the parameter `{param}` must be {kind_name(dim)}, not {kind_name(value.dim)}", node))
+        raise EvalError(_bad("VH111", f"the parameter `{param}` must be {kind_name(dim)}, not {kind_name(value.dim)}", node, help=f"declare `{param}` as {kind_name(dim)} in the skeleton's parameters"))
     return Value(value.si, dim)
 
 
@@ -178,7 +178,7 @@ def evaluate(node, scope: Scope) -> Value:
     """Fold ``node`` to a Value; raises EvalError with a diagnostic on failure."""
     value = _eval(node, scope)
     if not math.isfinite(value.si):
-        raise EvalError(_bad("VH112", "this value is not a finite number", node))
+        raise EvalError(_bad("VH112", "this value is not a finite number", node, help="the number is too large (or the expression overflows); give a finite value"))
     return value
 
 

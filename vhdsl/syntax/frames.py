@@ -15,7 +15,13 @@ import numpy as np
 from vhdsl.diagnostics import Diagnostic, diagnostic
 from vhdsl.source import SourceFile, Span
 
-_NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$")
+_NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$", re.ASCII)
+# What a table may hold: ASCII digits, signs, points, exponents and ASCII white space.
+# Python's float() also takes `1_0`, other scripts' digits and `inf`, and str.split()
+# splits at Unicode spaces; the language takes none of them (docs/language.md).
+_TABLE_TEXT = re.compile(r"[0-9eE.+\- \t\r\n\f\v]*")
+_WORD = re.compile(r"[^ \t\r\n\f\v]+")
+_LINE = re.compile(r"[^\r\n]*(?:\r\n?|\n|$)")
 
 
 def read_frame_table(source: SourceFile, start_char: int, token: str) -> tuple[np.ndarray, Diagnostic | None]:
@@ -25,6 +31,8 @@ def read_frame_table(source: SourceFile, start_char: int, token: str) -> tuple[n
     ``(empty, diagnostic)`` naming the first malformed row.
     """
     body = token[2:-2]
+    if not (body.isascii() and _TABLE_TEXT.fullmatch(body)):
+        return np.empty((0, 0)), _locate_bad_number(source, start_char + 2, body)
     try:
         flat = np.array(body.split(), dtype=np.float64)
     except ValueError:
@@ -47,7 +55,11 @@ def _values_per_line(body: str) -> np.ndarray:
     space = (data == 32) | (data == 9) | (data == 13) | (data == 10) | (data == 12) | (data == 11)
     starts = ~space
     starts[1:] &= space[:-1]
-    line_id = np.cumsum(data == 10)
+    # A row ends at LF, CRLF or a CR alone (a CR followed by LF is one break).
+    breaks = data == 10
+    breaks[:-1] |= (data[:-1] == 13) & (data[1:] != 10)
+    breaks[-1:] |= data[-1:] == 13
+    line_id = np.cumsum(breaks)
     counts = np.bincount(line_id[starts], minlength=int(line_id[-1]) + 1)
     return counts[counts > 0]
 
@@ -57,12 +69,12 @@ def _line_span(source: SourceFile, char: int, length: int) -> Span:
 
 
 def _locate_bad_number(source: SourceFile, offset: int, body: str, finite: bool = False) -> Diagnostic:
-    for match in re.finditer(r"\S+", body):
+    for match in _WORD.finditer(body):
         word = match.group()
-        if not _NUMBER.match(word) or (finite and word.lower().lstrip("+-") in ("inf", "nan", "infinity")):
+        if not _NUMBER.match(word) or (finite and not np.isfinite(float(word))):
             return diagnostic(
                 "VH006",
-                f"frame tables hold only numbers, not `{word[:40]}`",
+                f"frame tables hold only finite numbers, not `{word[:40]}`" if _NUMBER.match(word) else f"frame tables hold only numbers, not `{word[:40]}`",
                 _line_span(source, offset + match.start(), len(word)),
                 label="not a number",
                 help="write plain decimal numbers separated by spaces; units are given once in `channels`",
@@ -76,10 +88,9 @@ def _locate_bad_number(source: SourceFile, offset: int, body: str, finite: bool 
 
 
 def _locate_ragged_row(source: SourceFile, offset: int, body: str) -> Diagnostic:
-    lines = body.split("\n")
     expected = None
-    pos = 0
-    for line in lines:
+    for match in _LINE.finditer(body):
+        pos, line = match.start(), match.group().rstrip("\r\n")
         count = len(line.split())
         if count:
             if expected is None:
@@ -93,5 +104,4 @@ def _locate_ragged_row(source: SourceFile, offset: int, body: str) -> Diagnostic
                     label=f"expected {expected} values",
                     help="every row of a frame table holds one value per channel",
                 )
-        pos += len(line) + 1
-    return diagnostic("VH407", "frame rows have different lengths", _line_span(source, offset, 0))
+    return diagnostic("VH407", "frame rows have different lengths", _line_span(source, offset, 0), help="every row of a frame table holds one value per channel")

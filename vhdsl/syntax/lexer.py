@@ -41,7 +41,7 @@ WORD_TERMINALS = (
 
 _MASTER = re.compile(
     r"""
-      (?P<gap>(?:[ \t\r\n\f\ufeff]|//[^\n]*|/\*(?:.|\n)*?\*/)+)
+      (?P<gap>(?:[ \t\r\n\f\ufeff]|//[^\r\n]*|/\*(?:.|\n)*?\*/)+)
     | (?P<table>\{\|[^|]*\|\})
     | (?P<number>(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)
     | (?P<word>[A-Za-z_][A-Za-z0-9_]*)

@@ -1,0 +1,153 @@
+"""Every code in the table, triggered by an input written here, carries a help line.
+
+The inputs are generated in this file (no fixture list): for each code of
+``vhdsl/diagnostics/codes.py`` at least one input that makes vhc report it, and every
+diagnostic of that code so produced must have a non-empty ``help``. The lint rules'
+codes are triggered by their own ``fail.vh`` fixtures (each rule must have one, see
+tests/rules). A code that nothing here triggers fails the coverage test, so a new code
+cannot be added without a trigger.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from vhdsl.cli import main
+from vhdsl.diagnostics.codes import CODES
+from vhdsl.rules.base import REGISTRY, all_rules
+from vhdsl.rules.config import load_config
+from vhdsl.rules.runner import lint_paths
+
+all_rules()
+
+SK = """skeleton S(height = 1.8 m, body_mass = 70 kg) {
+    joint pelvis root { at (0, 1, 0) m; dof rx [-10 deg, 10 deg]
+        segment hips { length 0.1 m; mass 10 kg } }
+    joint l_hip of pelvis { at (0.1, 0, 0) m; dof rx [-10 deg, 10 deg]
+        segment l_thigh { length 0.4 m; mass 8 kg } }
+    %s
+}
+"""
+M = "motion m of S {\n    duration 1 s\n    %s\n}\n"
+
+
+def sk(extra: str = "") -> str:
+    return SK % extra
+
+
+def motion(body: str) -> str:
+    return sk() + M % body
+
+
+# code -> inputs (the main file's text; "files" names extra files beside it).
+CHECK_TRIGGERS: dict[str, list] = {
+    "VH001": ["skeleton S { joint }"],
+    "VH002": ["skeleton S { joint a root { at (0,0,0) m } } §"],
+    "VH003": ["skeleton S { joint a root {"],
+    "VH004": ["/* never closed", 'use "abc'],
+    "VH005": [b"skeleton S \xff {}"],
+    "VH006": [motion("rate 10 Hz; channels pelvis.rx deg; frames {| 1 x |}"), motion("rate 10 Hz; channels pelvis.rx deg; frames {| 1_0 |}")],
+    "VH101": [
+        sk("joint k of nowhere_at_all_qq { at (0, 0, 0) m }"),
+        sk("mirror xyzzy_unknown"),
+        motion("key 0 s { elbow_zz.rx = 0 deg }"),
+    ],
+    "VH102": [
+        sk("joint l_hip of pelvis { at (0, 0, 0) m }"),
+        sk() + M % "key 0 s { pelvis.rx = 0 deg }" + M % "key 0 s { pelvis.rx = 0 deg }",
+        "skeleton S(height = 1 m, height = 2 m) { joint a root { at (0, 0, 0) m } }",
+    ],
+    "VH103": ["skeleton S { joint a of b { at (0,0,0) m } joint b of a { at (0,0,0) m } }"],
+    "VH104": ["skeleton S { joint a root { at (0,0,0) m } joint b root { at (0,0,0) m } }"],
+    "VH105": ["skeleton S { joint r root { at (0,0,0) m } joint a of b { at (0,0,0) m } joint b of a { at (0,0,0) m } }"],
+    "VH106": [sk("joint k of pelvis { at (0, 0, 0) m; at (0, 0, 0) m }")],
+    "VH107": [sk("joint k of pelvis { at (0, 0, 0) m; dof rx, rx }")],
+    "VH108": ["skeleton S { joint a root { at end } }", sk("joint k of l_hip { at (0, 0, 0) m; segment a { length 1 m } segment b { length 1 m } }\n    joint q of k { at end }")],
+    "VH109": [sk("joint knee of pelvis { at (0, 0, 0) m }\n    mirror knee")],
+    "VH110": [sk("joint k of pelvis { at (0, 0, 0) m; dof rx [-10, 10 deg] }")],
+    "VH111": [
+        "skeleton S(height = 80 kg) { joint a root { at (0, 0, 0) m } }",
+        motion("key 1 m { pelvis.rx = 0 deg }"),
+    ],
+    "VH112": [sk("joint k of pelvis { at (0, 0, 0) m; segment s { length -1 m } }"), sk("joint k of pelvis { at (1e999, 0, 0) m }")],
+    "VH113": ["use no_such_module_qq\n", 'use "./nothing_here.vh"\n'],
+    "VH114": [{"main.vh": 'use "./b.vh"\n', "b.vh": 'use "./main.vh"\n'}],
+    "VH115": [motion("key 0 s { pelvis.rz = 0 deg }")],
+    "VH401": [motion("key 0 s { pelvis.rx = 0 deg; pelvis.rx = 1 deg }")],
+    "VH402": [motion("key 0.5 s { pelvis.rx = 0 deg }\n    key 0.2 s { pelvis.rx = 0 deg }")],
+    "VH403": [motion("key 2 s { pelvis.rx = 0 deg }")],
+    "VH404": [motion("key 0 s { pelvis.rx = 50 deg }")],
+    "VH405": [sk() + "motion m of S { key 0 % { pelvis.rx = 0 deg } }\n"],
+    "VH406": [motion("key 0 s { pelvis.rx = 0 deg }\n    rate 10 Hz; channels pelvis.rx deg; frames {| 1 |}")],
+    "VH407": [motion("rate 10 Hz; channels pelvis.rx deg, l_hip.rx deg; frames {| 1 2\n 3 |}")],
+    "VH408": [motion("channels pelvis.rx deg; frames {| 1 |}")],
+    "VH409": [motion(""), motion("rate 10 Hz; channels pelvis.rx deg; frames {| |}")],
+    "VH901": [None],  # a path that does not exist
+}
+
+
+def run_check(tmp_path: Path, text, capsys) -> list[dict]:
+    if text is None:
+        path = tmp_path / "missing.vh"
+    elif isinstance(text, dict):
+        for name, body in text.items():
+            (tmp_path / name).write_text(body, encoding="utf-8")
+        path = tmp_path / "main.vh"
+    else:
+        path = tmp_path / "main.vh"
+        path.write_bytes(text if isinstance(text, bytes) else text.encode("utf-8"))
+    capsys.readouterr()
+    main(["check", "--format", "json", str(path)])
+    return json.loads(capsys.readouterr().out)
+
+
+CASES = [(code, i) for code, inputs in CHECK_TRIGGERS.items() for i in range(len(inputs))]
+
+
+@pytest.mark.parametrize("code,index", CASES, ids=[f"{c}-{i}" for c, i in CASES])
+def test_check_code_has_help(code, index, tmp_path, capsys):
+    found = run_check(tmp_path, CHECK_TRIGGERS[code][index], capsys)
+    mine = [d for d in found if d["code"] == code]
+    assert mine, f"the input for {code} gave {[d['code'] + ' ' + d['message'] for d in found]}"
+    for d in mine:
+        assert d.get("help"), f"{code} without a help line: {d['message']}"
+
+
+FIXTURES = Path(__file__).parent.parent / "rules" / "fixtures"
+
+
+@pytest.mark.parametrize("code", sorted(REGISTRY))
+def test_rule_code_has_help(code, monkeypatch):
+    rule = REGISTRY[code]
+    monkeypatch.chdir(FIXTURES / rule.name)
+    config = load_config()
+    config.select = [code]
+    result = lint_paths(["fail.vh"], config)
+    mine = [d for d in result.diagnostics if d.code == code]
+    assert mine
+    for d in mine:
+        assert d.help, f"{code} without a help line: {d.message}"
+
+
+def test_internal_error_has_help(tmp_path, monkeypatch, capsys):
+    """VH902 from a crashing rule (lint) carries the bug-report hint."""
+    rule = REGISTRY["VH201"] if "VH201" in REGISTRY else next(iter(REGISTRY.values()))
+    monkeypatch.setattr(rule, "check", lambda self, ctx: 1 / 0)
+    path = tmp_path / "a.vh"
+    path.write_text(sk(), encoding="utf-8")
+    capsys.readouterr()
+    main(["lint", "--format", "json", str(path)])
+    found = [d for d in json.loads(capsys.readouterr().out) if d["code"] == "VH902"]
+    assert found and all(d.get("help") for d in found)
+
+
+def test_every_code_is_triggered_here():
+    covered = set(CHECK_TRIGGERS) | set(REGISTRY) | {"VH902"} | set(EXTRA_TRIGGERED)
+    assert set(CODES) - covered == set(), f"codes without a trigger in this test: {sorted(set(CODES) - covered)}"
+
+
+#: Codes triggered (with their help line checked) by other tests in tests/robustness.
+EXTRA_TRIGGERED: list[str] = []
