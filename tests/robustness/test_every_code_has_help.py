@@ -144,10 +144,46 @@ def test_internal_error_has_help(tmp_path, monkeypatch, capsys):
     assert found and all(d.get("help") for d in found)
 
 
+def test_vh720_has_help(tmp_path, capsys):
+    path = tmp_path / "a.vh"
+    path.write_text(
+        "skeleton S { joint a root { at (0, 1, 0) m; dof rx\n"
+        "  segment s { length 0.5 m; mass 5 kg; com 0.5; gyration 0.01 about proximal } } }\n"
+    )
+    capsys.readouterr()
+    assert main(["compile", str(path), "-o", str(tmp_path / "a.xml"), "--target", "mjcf", "--format", "json"]) == 0
+    found = [d for d in json.loads(capsys.readouterr().err) if d["code"] == "VH720"]
+    assert found and all(d.get("help") for d in found)
+
+
+def test_vh940_has_help(capsys):
+    from vhdsl.commands.pictures_common import missing_extra
+
+    assert missing_extra("matplotlib", "json") == 2
+    found = [d for d in json.loads(capsys.readouterr().err) if d["code"] == "VH940"]
+    assert found and all(d.get("help") for d in found)
+
+
+TRIGGERED_BY_TESTS_ABOVE = {"VH720", "VH902", "VH940"}
+
+
+def emitted_codes() -> set[str]:
+    """The codes some module of vhdsl emits (a `"VHnnn"` literal outside the tables)."""
+    import re
+
+    root = Path(__file__).resolve().parents[2] / "vhdsl"
+    found = set()
+    for path in root.rglob("*.py"):
+        if path.name in ("codes.py", "explanations.py"):
+            continue
+        found |= set(re.findall(r'"(VH\d{3})"', path.read_text(encoding="utf-8")))
+    return found
+
+
 def test_every_code_is_triggered_here():
-    covered = set(CHECK_TRIGGERS) | set(REGISTRY) | {"VH902"} | set(EXTRA_TRIGGERED)
-    assert set(CODES) - covered == set(), f"codes without a trigger in this test: {sorted(set(CODES) - covered)}"
-
-
-#: Codes triggered (with their help line checked) by other tests in tests/robustness.
-EXTRA_TRIGGERED: list[str] = []
+    """Each code that vhc can emit (its literal appears in vhdsl/ outside the tables)
+    has a trigger in this file; a code only reserved in the table has nothing to test
+    yet, and gets its trigger here when its first emitter lands."""
+    covered = set(CHECK_TRIGGERS) | set(REGISTRY) | TRIGGERED_BY_TESTS_ABOVE
+    missing = (set(CODES) & emitted_codes()) - covered
+    assert not missing, f"codes without a trigger in this test: {sorted(missing)}"
