@@ -51,6 +51,7 @@ def exit_for(diagnostics) -> int:
 def parse_params(items: list[str] | None) -> dict:
     """``--param height=1.8m`` -> {"height": Value(1.8, LENGTH)}: SI with its kind, so
     the skeleton can refuse a value of the wrong kind (``height=80kg``)."""
+    import math
     import re
 
     from vhdsl.semantic.units import NONE, RELATIVE_UNITS, UNITS, Value
@@ -64,6 +65,8 @@ def parse_params(items: list[str] | None) -> dict:
         if not match:
             raise UsageError(f"--param {name}: `{value}` is not a number with a unit, e.g. 1.8m or 70kg")
         number, unit = float(match.group(1)), match.group(2)
+        if not math.isfinite(number):
+            raise UsageError(f"--param {name}: `{value}` is not a finite number")
         if unit in RELATIVE_UNITS:
             raise UsageError(f"--param {name}: `{unit}` is relative to a parameter; give an absolute unit")
         if unit and unit not in UNITS:
@@ -74,6 +77,30 @@ def parse_params(items: list[str] | None) -> dict:
 
 
 # ---------------------------------------------------------------------- shared by commands
+
+#: Command-line limits on sampling (docs/cli.md, "Limits"): a rate above MAX_FPS or a
+#: request of more than MAX_SAMPLES samples of one motion is refused before anything
+#: is allocated (``--fps 1e7`` once asked for 27 GiB).
+MAX_FPS = 10_000.0
+MAX_SAMPLES = 1_000_000
+#: The largest |time| accepted on the command line, in seconds (about 31 years).
+MAX_TIME = 1e9
+
+
+def check_fps(fps: float | None, durations=()) -> None:
+    """Refuse an ``--fps`` that is not a positive finite rate up to MAX_FPS, or that
+    would sample one of ``durations`` (s) more than MAX_SAMPLES times."""
+    import math
+
+    if fps is None:
+        return
+    if not (math.isfinite(fps) and 0 < fps <= MAX_FPS):
+        raise UsageError(f"--fps must be a positive number of at most {MAX_FPS:g}, not {fps:g}")
+    for duration in durations:
+        if duration * fps + 1 > MAX_SAMPLES:
+            raise UsageError(
+                f"--fps {fps:g} samples a {duration:g} s motion {duration * fps + 1:.0f} times, more than {MAX_SAMPLES}; lower --fps"
+            )
 
 
 def analyze_path(path: str, params):
@@ -165,6 +192,11 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "handler", None):
         parser.print_help(sys.stderr)
         return EXIT_FAILURE
+    import warnings
+
+    # Numbers that overflow are reported as diagnostics by the stages; numpy's own
+    # RuntimeWarnings would only repeat them on stderr, unformatted.
+    warnings.simplefilter("ignore", RuntimeWarning)
     try:
         return args.handler(args)
     except UsageError as error:
@@ -184,7 +216,25 @@ def main(argv: list[str] | None = None) -> int:
         )
         if __import__("os").environ.get("VHC_DEBUG"):
             traceback.print_exc()
+        _machine_report(args, f"vhc failed while running `{args.command}`: {type(error).__name__}: {error}")
         return EXIT_FAILURE
+
+
+def _machine_report(args, message: str) -> None:
+    """With ``--format json`` or ``sarif``, a tool reads stdout: give it the VH902 as a
+    valid document (stdout stays valid JSON even when vhc fails)."""
+    fmt = getattr(args, "format", None)
+    if fmt not in ("json", "sarif"):
+        return
+    try:
+        from vhdsl.diagnostics import diagnostic
+        from vhdsl.diagnostics.render import RENDERERS
+
+        report = diagnostic("VH902", message, None, help="this is a bug in vhc, not in your file; please report it with the input that caused it")
+        sys.stdout.write(RENDERERS[fmt]([report], {}))
+        sys.stdout.flush()
+    except Exception:  # noqa: BLE001 - the text report on stderr has been given already
+        pass
 
 
 if __name__ == "__main__":

@@ -50,6 +50,7 @@ CHECK_TRIGGERS: dict[str, list] = {
     "VH004": ["/* never closed", 'use "abc'],
     "VH005": [b"skeleton S \xff {}"],
     "VH006": [motion("rate 10 Hz; channels pelvis.rx deg; frames {| 1 x |}"), motion("rate 10 Hz; channels pelvis.rx deg; frames {| 1_0 |}")],
+    "VH007": ["skeleton S { joint a root { at (" + " + ".join(["1 mm"] * 150) + ", 0, 0) m } }"],
     "VH101": [
         sk("joint k of nowhere_at_all_qq { at (0, 0, 0) m }"),
         sk("mirror xyzzy_unknown"),
@@ -76,6 +77,14 @@ CHECK_TRIGGERS: dict[str, list] = {
     "VH113": ["use no_such_module_qq\n", 'use "./nothing_here.vh"\n'],
     "VH114": [{"main.vh": 'use "./b.vh"\n', "b.vh": 'use "./main.vh"\n'}],
     "VH115": [motion("key 0 s { pelvis.rz = 0 deg }")],
+    "VH116": [
+        {"main.vh": 'use "./m1.vh"\n', **{f"m{i}.vh": f'use "./m{i + 1}.vh"\n' for i in range(1, 130)}, "m130.vh": ""}
+    ],
+    "VH117": [
+        "skeleton S { joint j0 root { at (0, 1, 0) m }\n"
+        + "\n".join(f"joint j{i} of j{i - 1} {{ at (0, 0.01, 0) m }}" for i in range(1, 1100))
+        + "\n}"
+    ],
     "VH401": [motion("key 0 s { pelvis.rx = 0 deg; pelvis.rx = 1 deg }")],
     "VH402": [motion("key 0.5 s { pelvis.rx = 0 deg }\n    key 0.2 s { pelvis.rx = 0 deg }")],
     "VH403": [motion("key 2 s { pelvis.rx = 0 deg }")],
@@ -165,6 +174,33 @@ def test_vh940_has_help(capsys):
 
 
 TRIGGERED_BY_TESTS_ABOVE = {"VH720", "VH902", "VH940"}
+#: Codes that only a missing tool triggers (ffmpeg, the viewer's npm files), which CI
+#: installs: their call sites are held to a help line by the static test below.
+NEEDS_A_MISSING_TOOL = {"VH941", "VH942"}
+
+
+def diagnostic_calls():
+    """(file, line, code, has help) for every `diagnostic("VHnnn", ...)` / `_bad(...)`
+    call in vhdsl/."""
+    import ast as pyast
+
+    root = Path(__file__).resolve().parents[2] / "vhdsl"
+    for path in sorted(root.rglob("*.py")):
+        tree = pyast.parse(path.read_text(encoding="utf-8"))
+        for node in pyast.walk(tree):
+            if not isinstance(node, pyast.Call) or not node.args:
+                continue
+            name = node.func.id if isinstance(node.func, pyast.Name) else getattr(node.func, "attr", "")
+            first = node.args[0]
+            if name in ("diagnostic", "_bad") and isinstance(first, pyast.Constant) and isinstance(first.value, str):
+                helps = [k for k in node.keywords if k.arg == "help"]
+                yield path.name, node.lineno, first.value, bool(helps) or len(node.args) > 3
+
+
+def test_tool_codes_have_help_at_every_call_site():
+    calls = [c for c in diagnostic_calls() if c[2] in NEEDS_A_MISSING_TOOL]
+    assert {c[2] for c in calls} == NEEDS_A_MISSING_TOOL
+    assert all(c[3] for c in calls), [c for c in calls if not c[3]]
 
 
 def emitted_codes() -> set[str]:
@@ -184,6 +220,6 @@ def test_every_code_is_triggered_here():
     """Each code that vhc can emit (its literal appears in vhdsl/ outside the tables)
     has a trigger in this file; a code only reserved in the table has nothing to test
     yet, and gets its trigger here when its first emitter lands."""
-    covered = set(CHECK_TRIGGERS) | set(REGISTRY) | TRIGGERED_BY_TESTS_ABOVE
+    covered = set(CHECK_TRIGGERS) | set(REGISTRY) | TRIGGERED_BY_TESTS_ABOVE | NEEDS_A_MISSING_TOOL
     missing = (set(CODES) & emitted_codes()) - covered
     assert not missing, f"codes without a trigger in this test: {sorted(missing)}"

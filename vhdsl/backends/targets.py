@@ -64,7 +64,47 @@ def select(model, *, motion: str | None = None, all_motions: bool = False, skele
     return model.skeleton(), []
 
 
-def emit_model(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True, warnings: list | None = None, animation: str = "interpolators") -> str | bytes:
+#: A thread's stack for emitting (bytes). The back ends and their templates write the
+#: joint tree as nested nodes, recursing once per level; the semantic check bounds the
+#: depth (MAX_JOINT_DEPTH, VH117), and this stack and recursion limit are sized so that
+#: a tree of that depth is written without a RecursionError.
+EMIT_STACK = 512 * 1024 * 1024
+FRAMES_PER_LEVEL = 40
+
+
+def emit_model(model, target: str, **options) -> str | bytes:
+    """:func:`emit_tree` in a thread whose stack and recursion limit fit the deepest
+    joint tree the check accepts (see :data:`EMIT_STACK`)."""
+    import sys
+    import threading
+
+    from vhdsl.ir.skeleton import MAX_JOINT_DEPTH
+
+    result: dict = {}
+
+    def run():
+        try:
+            result["value"] = emit_tree(model, target, **options)
+        except BaseException as error:  # noqa: BLE001 - re-raised in the caller's thread
+            result["error"] = error
+
+    limit = sys.getrecursionlimit()
+    previous = threading.stack_size()
+    sys.setrecursionlimit(max(limit, FRAMES_PER_LEVEL * MAX_JOINT_DEPTH + 2000))
+    try:
+        threading.stack_size(EMIT_STACK)
+        thread = threading.Thread(target=run, name="vhc-emit")
+        thread.start()
+    finally:
+        threading.stack_size(previous)
+    thread.join()
+    sys.setrecursionlimit(limit)
+    if "error" in result:
+        raise result["error"]
+    return result["value"]
+
+
+def emit_tree(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True, warnings: list | None = None, animation: str = "interpolators") -> str | bytes:
     """The text (or, for glTF, bytes) of ``model`` compiled to ``target``. Warnings and
     notes a back end has (MJCF: VH720; X3D 3.3: VH740) are appended to ``warnings`` when
     it is a list. Raises :class:`SelectionError`, or

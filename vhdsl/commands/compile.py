@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, UsageError, load_model, parse_params, print_diagnostics
+from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, UsageError, check_fps, load_model, parse_params, print_diagnostics
 
 
 def register(sub) -> None:
@@ -39,8 +39,7 @@ def register(sub) -> None:
 
 def run(args) -> int:
     params = parse_params(args.param)
-    if args.fps is not None and not (args.fps > 0 and args.fps < float("inf")):
-        raise UsageError(f"--fps must be a positive number, not {args.fps:g}")
+    check_fps(args.fps)
     from vhdsl.backends.targets import SelectionError, emit_model, target_for
 
     target = args.target or target_for(args.output)
@@ -55,6 +54,7 @@ def run(args) -> int:
     if model is None:
         return status or EXIT_ERRORS
 
+    check_fps(args.fps or 30.0, [model.motion(name).duration for name in model.motion_names])
     from vhdsl.diagnostics import CompileError, diagnostic
 
     warnings: list = []

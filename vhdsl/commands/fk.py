@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_OK, UsageError, load_model, parse_params
+from vhdsl.cli import EXIT_OK, MAX_SAMPLES, MAX_TIME, UsageError, check_fps, load_model, parse_params
 
 FRAMES = ("world", "body", "local")
 TIME_UNITS = {"": 1.0, "s": 1.0, "ms": 0.001}
@@ -44,7 +44,12 @@ def parse_times(text: str) -> list[float]:
         match = re.fullmatch(r"([-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?)\s*(s|ms)?", item)
         if not match:
             raise UsageError(f"--times takes numbers in seconds separated by commas, e.g. 0,0.5,1.2; `{item}` is not one")
-        times.append(float(match.group(1)) * TIME_UNITS[match.group(2) or ""])
+        value = float(match.group(1)) * TIME_UNITS[match.group(2) or ""]
+        if not abs(value) <= MAX_TIME:  # also refuses inf and nan (1e400)
+            raise UsageError(f"--times: `{item}` is not a time vhc can sample; give at most {MAX_TIME:g} s")
+        times.append(value)
+    if len(times) > MAX_SAMPLES:
+        raise UsageError(f"--times gives {len(times)} times, more than {MAX_SAMPLES}")
     return times
 
 
@@ -54,8 +59,7 @@ def run(args) -> int:
         raise UsageError("fk needs the sample times: give --times T1,T2,... or --fps F")
     if args.times is not None and args.fps is not None:
         raise UsageError("give --times or --fps, not both")
-    if args.fps is not None and not args.fps > 0:
-        raise UsageError(f"--fps must be positive, not {args.fps:g}")
+    check_fps(args.fps)
     times = parse_times(args.times) if args.times is not None else None
 
     model, status = load_model(args.file, params)
@@ -66,6 +70,7 @@ def run(args) -> int:
 
     motion = _choose_motion(model, model.program, args.motion)
     if motion is not None:
+        check_fps(args.fps, [motion.duration])
         skeleton = motion.skeleton
         sample = motion.sample(times=times, fps=args.fps, velocities=args.velocity)
         t, q, qdot = sample.times, sample.values, sample.velocities
@@ -144,8 +149,9 @@ def _write_json(skeleton, motion, frame_name, times, frame, sites, velocity) -> 
         "joints": names,
     }
     # One frame per line: readable, diffable, and still one JSON document.
-    head = ",\n ".join(f"{json.dumps(k)}: {json.dumps(v)}" for k, v in header.items())
-    body = ",\n  ".join(json.dumps(f) for f in frames)
+    # allow_nan=False: stdout is strict JSON; a non-finite number is a vhc bug (VH902).
+    head = ",\n ".join(f"{json.dumps(k)}: {json.dumps(v, allow_nan=False)}" for k, v in header.items())
+    body = ",\n  ".join(json.dumps(f, allow_nan=False) for f in frames)
     sys.stdout.write("{" + head + ',\n "frames": [' + ("\n  " + body + "\n " if frames else "") + "]}\n")
 
 

@@ -47,7 +47,7 @@ def run(args) -> int:
     if args.format == "json":
         import json
 
-        json.dump({"skeletons": described, "motions": motions}, sys.stdout, indent=1)
+        json.dump({"skeletons": described, "motions": motions}, sys.stdout, indent=1, allow_nan=False)
         sys.stdout.write("\n")
     else:
         sys.stdout.write(render_text(described, motions))

@@ -32,6 +32,25 @@ def run(args) -> int:
     if module is None:
         print_diagnostics(diagnostics, {source.path: source}, "text")
         return EXIT_ERRORS
-    json.dump(module.to_json(spans=not args.no_spans), sys.stdout, indent=args.indent, ensure_ascii=False)
+    # A number literal too large for a double (`1e400`) is written as the string "inf",
+    # so that stdout stays strict JSON (no Infinity).
+    json.dump(_finite(module.to_json(spans=not args.no_spans)), sys.stdout, indent=args.indent, ensure_ascii=False, allow_nan=False)
     sys.stdout.write("\n")
     return EXIT_OK
+
+
+def _finite(tree):
+    """``tree`` (JSON-ready dicts and lists) with every non-finite float replaced by
+    its name ("inf", "-inf", "nan"); iterative, since the tree's depth is the input's."""
+    import math
+
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        items = node.items() if isinstance(node, dict) else enumerate(node)
+        for key, value in list(items):
+            if isinstance(value, float) and not math.isfinite(value):
+                node[key] = repr(value)
+            elif isinstance(value, (dict, list)):
+                stack.append(value)
+    return tree

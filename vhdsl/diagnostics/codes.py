@@ -47,6 +47,7 @@ _TABLE = [
     Code("VH004", "syntax.unterminated", E, "a comment, string or frame table is not closed"),
     Code("VH005", "syntax.encoding", E, "the file is not valid UTF-8"),
     Code("VH006", "syntax.frame-table", E, "a frame table holds something other than numbers"),
+    Code("VH007", "syntax.too-deep", E, "an expression nested deeper than the documented limit"),
     # -- structure
     Code("VH101", "structure.unknown-name", E, "a name that is not declared"),
     Code("VH102", "structure.duplicate-name", E, "a name declared twice in one scope"),
@@ -63,6 +64,8 @@ _TABLE = [
     Code("VH113", "structure.import-not-found", E, "a `use` that names no module or file"),
     Code("VH114", "structure.import-cycle", E, "modules that use each other"),
     Code("VH115", "structure.unknown-dof", E, "a DOF the joint does not declare"),
+    Code("VH116", "structure.import-too-deep", E, "modules used in a chain deeper than the documented limit"),
+    Code("VH117", "structure.tree-too-deep", E, "a joint tree deeper than the documented limit"),
     # -- motion
     Code("VH401", "motion.dof-set-twice", E, "one DOF set twice in one key"),
     Code("VH402", "motion.keys-out-of-order", E, "a key earlier than the key before it"),

@@ -87,6 +87,20 @@ frames {| 0 deg 10 deg |}
 Write bare numbers in the table and give the unit in `channels`.
 """,
     # ------------------------------------------------------------------ structure
+    "VH007": """
+## What it does
+Reports an expression that nests more than 100 levels deep: a chain of more than 100
+operators and signs, such as `1 mm + 1 mm + …` with 101 terms or 101 unary minus signs.
+## Why
+Every stage that reads an expression (units, the formatter, `vhc parse`) walks it once
+per level; the limit keeps each of them bounded, so no input can make vhc fail.
+## Example
+```vh
+at (1 mm + 1 mm + 1 mm + … + 1 mm, 0, 0) m   // 150 terms
+```
+## Fix
+Split the expression, for example into skeleton parameters, or write its value.
+""",
     "VH101": """
 ## What it does
 Reports a name that is not declared: a parent joint, a skeleton, a joint or DOF in a key, a segment in `at end of`, a parameter.
@@ -268,6 +282,32 @@ key 0 s { l_knee.rz = 10 deg }     // l_knee declares only rx
 Use one of the joint's DOFs (the message lists them), or declare the DOF.
 """,
     # ------------------------------------------------------------------ motion
+    "VH116": """
+## What it does
+Reports a `use` that makes a chain of more than 100 modules, each using the next.
+## Why
+Loading follows a chain of `use` one module inside the other; the limit keeps that
+bounded. Real module graphs are wide, not 100 deep.
+## Example
+```vh
+use "./m101.vh"   // in m100.vh, itself used by m99.vh, … used by main.vh
+```
+## Fix
+Let one module use several others instead of chaining them.
+""",
+    "VH117": """
+## What it does
+Reports a joint that lies more than 1,000 joints below the root of its skeleton.
+## Why
+The back ends write the joint tree as nested nodes (VRML, X3D, MJCF), one level per
+joint; the limit bounds what they must nest. A human skeleton is a few dozen deep.
+## Example
+```vh
+joint j1001 of j1000 { at (0, 0.01, 0) m }   // the 1,001st joint of one chain
+```
+## Fix
+Shorten the chain, or split the figure into several skeletons.
+""",
     "VH401": """
 ## What it does
 Reports one DOF set twice in one key (or two channels for the same DOF).

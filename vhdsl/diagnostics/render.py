@@ -182,7 +182,7 @@ def to_dict(d: Diagnostic, sources: dict[str, SourceFile]) -> dict:
 
 
 def render_json(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> str:
-    return json.dumps([to_dict(d, sources) for d in diagnostics], indent=2, ensure_ascii=False) + "\n"
+    return json.dumps([to_dict(d, sources) for d in diagnostics], indent=2, ensure_ascii=False, allow_nan=False) + "\n"
 
 
 def render_github(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> str:

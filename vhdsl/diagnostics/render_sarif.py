@@ -99,4 +99,4 @@ def render(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> str
             }
         ],
     }
-    return json.dumps(log, indent=2, ensure_ascii=False) + "\n"
+    return json.dumps(log, indent=2, ensure_ascii=False, allow_nan=False) + "\n"

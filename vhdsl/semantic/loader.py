@@ -26,6 +26,11 @@ from vhdsl.syntax.grammar import data_dir
 from vhdsl.syntax.parser import parse_source
 
 
+#: How long a chain of `use` may be (a uses b uses c ...). Loading recurses once per
+#: link, so the bound keeps it far from Python's recursion limit; deeper is VH116.
+MAX_USE_DEPTH = 100
+
+
 def module_search_path() -> list[Path]:
     """Folders searched for `use NAME`, in order: $VHPATH entries, then the stdlib."""
     extra = [Path(p) for p in os.environ.get("VHPATH", "").split(os.pathsep) if p]
@@ -249,6 +254,16 @@ class Loader:
                 )
                 return None
             display = f"<stdlib>/{decl.module.replace('.', '/')}.vh" if _inside(target, data_dir("stdlib")) else str(target)
+        if len(self.loading) >= MAX_USE_DEPTH and target not in self.loaded:
+            self.report(
+                diagnostic(
+                    "VH116",
+                    f"this `use` makes a chain of more than {MAX_USE_DEPTH} modules, each using the next",
+                    decl.span,
+                    help=f"a chain of `use` may be at most {MAX_USE_DEPTH} modules long; let one module use several instead",
+                )
+            )
+            return None
         if target in self.loading:
             chain = self.loading[self.loading.index(target) :] + [target]
             self.report(

@@ -19,6 +19,12 @@ TRANSLATION_DOFS = ("tx", "ty", "tz")
 AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
+#: How deep a joint tree may be (the root is depth 1): an invariant of the checked
+#: model (deeper is VH117). The back ends write the tree as nested nodes and size
+#: their stack for this depth.
+MAX_JOINT_DEPTH = 1000
+
+
 @dataclass
 class Dof:
     """One DOF of a joint. ``name`` is rx..tz; ``kind`` "rotation" | "translation";

@@ -22,6 +22,11 @@ from vhdsl.source import SourceFile, Span
 from vhdsl.syntax import ast
 
 
+#: The slowest frame rate accepted (Hz): with MAX_MAGNITUDE[TIME] it bounds a table's
+#: duration.
+MIN_RATE = 1e-3
+
+
 def _fmt(value: float, kind: str) -> str:
     if kind == "rotation":
         return f"{math.degrees(value):g} deg"
@@ -284,6 +289,16 @@ class MotionBuilder:
             return None
         if rate <= 0:
             self.report(diagnostic("VH112", "the frame rate must be positive", rate_node.span, help="frames are sampled at a positive rate, e.g. `rate 120 Hz`"))
+            return None
+        if rate < MIN_RATE:
+            self.report(
+                diagnostic(
+                    "VH112",
+                    f"the frame rate must be at least {MIN_RATE:g} Hz",
+                    rate_node.span,
+                    help="a slower rate makes the motion last longer than vhc can sample; e.g. `rate 120 Hz`",
+                )
+            )
             return None
         frames_decl: ast.FramesDecl = settings[ast.FramesDecl]
         values = frames_decl.values

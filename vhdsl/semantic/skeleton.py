@@ -17,7 +17,7 @@ import numpy as np
 
 from vhdsl.diagnostics import Diagnostic, Label, diagnostic
 from vhdsl.semantic import units
-from vhdsl.semantic.model import AXES, Dof, Joint, Segment, Site, Skeleton
+from vhdsl.semantic.model import AXES, MAX_JOINT_DEPTH, Dof, Joint, Segment, Site, Skeleton
 from vhdsl.diagnostics.suggest import Suggester, did_you_mean
 from vhdsl.semantic.units import ANGLE, LENGTH, MASS, NONE, Scope, Value
 from vhdsl.source import Span
@@ -98,11 +98,25 @@ class SkeletonBuilder:
                 )
                 continue
             value = self._eval(units.evaluate, param.default, self.scope)
+            expected = {"height": LENGTH, "body_mass": MASS}.get(name)
             if value is None:
-                value = Value(0.0, NONE)
+                # Reported already; a nominal value keeps what depends on it from
+                # failing in turn (`0.5 H` with a height that was out of range).
+                value = Value(1.75 if name == "height" else 70.0, expected) if expected else Value(0.0, NONE)
             where = param.default.span
             if name in self.overrides:
                 value, where = self._override(name, value), None
+                bound = units.out_of_range(value)
+                if bound or not math.isfinite(value.si):
+                    self.report(
+                        diagnostic(
+                            "VH112",
+                            f"--param {name}: the value is out of range: vhc takes {bound or 'a finite number'}",
+                            None,
+                            help="give a value of a realistic size (the limits are in docs/language.md)",
+                        )
+                    )
+                    value = Value(1.75 if name == "height" else 70.0 if name == "body_mass" else 0.0, value.dim)
             expected = {"height": LENGTH, "body_mass": MASS}.get(name)
             if expected is not None and value.dim != expected:
                 unit = "m, e.g. 1.75 m" if expected == LENGTH else "kg, e.g. 70 kg"
@@ -667,13 +681,44 @@ class SkeletonBuilder:
                     self._duplicate_property(item, self._profile_decl)
                     continue
                 profile, profile_span, self._profile_decl = item.name.value, item.name.span, item
-        # Mirror before checking the tree, so a hand-written joint may hang below a
-        # mirrored one (`joint r_tool of r_hand` after `mirror l_arm`).
+        # A hand-written joint may not hang below a mirrored copy (docs/language.md,
+        # "Mirroring"): the copy is made from the limb as declared, so a joint under it
+        # would have no counterpart on the declared side and `mirror` would no longer
+        # describe the limb. Mirroring runs first so the copies are in the tree check.
         for mirror in mirrors:
             self.mirror(mirror, joints)
+        under_mirror = False
+        for joint in joints.values():
+            parent = joints.get(joint.parent) if joint.parent else None
+            if joint.mirror_of is None and parent is not None and parent.mirror_of is not None:
+                self.report(
+                    diagnostic(
+                        "VH101",
+                        f"`{joint.name}` names `{parent.name}` as its parent, but `{parent.name}` is made by `mirror`",
+                        self._parent_span(joint, decls),
+                        labels=[Label(parent.mirror_span, "mirrored here")] if parent.mirror_span else [],
+                        help=f"declare the joint under `{parent.mirror_of}` instead, and `mirror` copies it too",
+                    )
+                )
+                under_mirror = True
+        if under_mirror:
+            return None
         ordered = self.tree(joints, decls)
         if ordered is None:
             return None
+        depth: dict[str, int] = {}
+        for joint in ordered:  # parents first
+            depth[joint.name] = depth[joint.parent] + 1 if joint.parent else 1
+            if depth[joint.name] > MAX_JOINT_DEPTH:
+                self.report(
+                    diagnostic(
+                        "VH117",
+                        f"joint `{joint.name}` is {depth[joint.name]} joints below the root, more than {MAX_JOINT_DEPTH}",
+                        joint.name_span,
+                        help=f"a joint tree may be at most {MAX_JOINT_DEPTH} joints deep; the back ends write it as nested nodes",
+                    )
+                )
+                return None
         for name, (decl, placement) in self.pending.items():
             self.resolve_end(joints[name], decl, placement, joints)
         return Skeleton(

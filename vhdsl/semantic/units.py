@@ -174,11 +174,39 @@ def _eval(node, scope: Scope) -> Value:
     raise TypeError(f"not an expression: {type(node).__name__}")
 
 
+#: The largest magnitude of each kind of quantity `check` accepts, in SI (docs/language.md,
+#: "Ranges"). Later stages square, sum and sample these numbers (inertias, FK, frames at
+#: a rate); within these bounds none of that overflows, so what `check` passes every
+#: command can handle. A bare number (a vector component, a fraction) has its own bound.
+MAX_MAGNITUDE = {
+    LENGTH: 1e5,  # 100 km
+    MASS: 1e6,  # 1,000 t
+    TIME: 1e5,  # about 28 hours
+    ANGLE: 1e6,  # rad
+    FREQUENCY: 1e5,  # Hz
+    CYCLE: 1e3,  # cycles
+    NONE: 1e9,
+}
+
+
+def out_of_range(value: Value) -> str:
+    """"" when ``value`` is within :data:`MAX_MAGNITUDE`, else why not (for a message)."""
+    bound = MAX_MAGNITUDE.get(value.dim)
+    if bound is None or abs(value.si) <= bound:
+        return ""
+    unit = EXAMPLE_UNIT.get(value.dim, "")
+    return f"{kind_name(value.dim)} of magnitude at most {bound:g}{' ' + unit if unit else ''}"
+
+
 def evaluate(node, scope: Scope) -> Value:
-    """Fold ``node`` to a Value; raises EvalError with a diagnostic on failure."""
+    """Fold ``node`` to a Value; raises EvalError with a diagnostic on failure: VH112
+    for a value that is not finite or beyond :data:`MAX_MAGNITUDE`."""
     value = _eval(node, scope)
     if not math.isfinite(value.si):
         raise EvalError(_bad("VH112", "this value is not a finite number", node, help="the number is too large (or the expression overflows); give a finite value"))
+    bound = out_of_range(value)
+    if bound:
+        raise EvalError(_bad("VH112", f"this value is out of range: vhc takes {bound}", node, help="give a value of a realistic size (the limits are in docs/language.md)"))
     return value
 
 

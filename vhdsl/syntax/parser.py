@@ -26,8 +26,16 @@ from vhdsl.syntax.grammar import grammar_text
 from vhdsl.syntax.lexer import VhLexer
 
 
-class _FrameTableError(Exception):
-    """Raised from inside the LALR loop to abandon the parse at a bad frame table."""
+#: How deeply expressions may nest: operators and signs over operands, so `1 mm + 1 mm
+#: + …` may have this many terms. Deeper is VH007. Every stage that walks an
+#: expression (units, the formatter, the AST's JSON and equality) recurses once per
+#: level, so this bound keeps them all far from Python's recursion limit.
+MAX_EXPRESSION_DEPTH = 100
+
+
+class _StopParse(Exception):
+    """Raised from inside the LALR loop to abandon the parse with a diagnostic (a bad
+    frame table, an expression nested too deeply)."""
 
     def __init__(self, diagnostic: Diagnostic):
         self.diagnostic = diagnostic
@@ -274,7 +282,7 @@ class _Builder:
         (table,) = children
         values, problem = read_frame_table(self.source, table.start_pos, str(table))
         if problem is not None:
-            raise _FrameTableError(problem)
+            raise _StopParse(problem)
         return _make(ast.FramesDecl, span=self._span(meta), values=values)
 
     # -- motion algebra (optional parts are told apart by type: keywords are dropped)
@@ -373,17 +381,37 @@ class _Builder:
     def name_ref(self, meta, children):
         return _make(ast.NameRef, span=self._span(meta), name=str(children[0]))
 
+    def _deeper(self, node, *operands):
+        """Record ``node``'s nesting depth (one more than its deepest operand) and stop
+        the parse with VH007 past :data:`MAX_EXPRESSION_DEPTH`."""
+        depths = self.depths
+        depth = 1 + max(depths.get(id(o), 1) for o in operands)
+        if depth > MAX_EXPRESSION_DEPTH:
+            from vhdsl.diagnostics import diagnostic
+
+            raise _StopParse(
+                diagnostic(
+                    "VH007",
+                    f"this expression nests more than {MAX_EXPRESSION_DEPTH} levels deep",
+                    node.span,
+                    label="too deep",
+                    help=f"an expression may have at most {MAX_EXPRESSION_DEPTH} operators and signs in a chain; split it, e.g. into parameters",
+                )
+            )
+        depths[id(node)] = depth
+        return node
+
     def _binop(op):
         def build(self, meta, children):
             left, right = children
-            return _make(ast.BinOp, span=self._span(meta), op=op, left=left, right=right)
+            return self._deeper(_make(ast.BinOp, span=self._span(meta), op=op, left=left, right=right), left, right)
 
         return build
 
     add, sub, mul, div = _binop("+"), _binop("-"), _binop("*"), _binop("/")
 
     def neg(self, meta, children):
-        return _make(ast.Neg, span=self._span(meta), operand=children[0])
+        return self._deeper(_make(ast.Neg, span=self._span(meta), operand=children[0]), children[0])
 
     def unary_plus(self, meta, children):
         return children[0]
@@ -447,20 +475,12 @@ def parse_source(source: SourceFile) -> tuple[ast.Module | None, list[Diagnostic
     with _lock:
         _builder.source = source
         _builder.to_byte = None if source.is_ascii else source.char_to_byte
+        _builder.depths = {}
         try:
             return parser.parse(source.text), []
         except UnexpectedInput as error:
             return None, [syntax_diagnostic(source, error, parser)]
-        except _FrameTableError as error:
+        except _StopParse as error:
             return None, [error.diagnostic]
-        except RecursionError:
-            from vhdsl.diagnostics import diagnostic
-
-            return None, [
-                diagnostic(
-                    "VH001",
-                    "expression nested too deeply",
-                    Span(source.path, 0, 0),
-                    help="split the expression or remove redundant parentheses",
-                )
-            ]
+        finally:
+            _builder.depths = {}
