@@ -85,6 +85,8 @@ CHECK_TRIGGERS: dict[str, list] = {
         + "\n".join(f"joint j{i} of j{i - 1} {{ at (0, 0.01, 0) m }}" for i in range(1, 1100))
         + "\n}"
     ],
+    "VH118": ['use "../../../../etc/passwd"\n', 'use "./other.txt"\n'],
+    "VH119": [{"main.vh": 'use "../outside.vh"\n', "vhc.toml": ""}],
     "VH401": [motion("key 0 s { pelvis.rx = 0 deg; pelvis.rx = 1 deg }")],
     "VH402": [motion("key 0.5 s { pelvis.rx = 0 deg }\n    key 0.2 s { pelvis.rx = 0 deg }")],
     "VH403": [motion("key 2 s { pelvis.rx = 0 deg }")],

@@ -145,12 +145,14 @@ def test_joints_are_listed_parents_first():
     assert [j.name for j in sk.joints] == ["a", "b", "c"]
 
 
-def test_a_joint_may_hang_below_a_mirrored_one():
+def test_a_joint_may_not_hang_below_a_mirrored_one():
+    """docs/language.md, "Mirroring": a hand-written joint under a mirrored copy is
+    VH101, at the parent's name, with the `mirror` as a secondary span."""
     text = LEGS.replace("  mirror l_hip\n", "  mirror l_hip\n  joint r_toe of r_knee { dof rx segment r_foot { length 0.1 m } }\n")
-    sk = _skeleton(text, name="Legs")
-    toe = sk.joint("r_toe")
-    assert toe.parent == "r_knee"
-    assert np.allclose(toe.offset, [0, -0.4, 0])  # the end of the mirrored r_shank
+    program, diagnostics, _ = check_text(text)
+    assert program is None
+    (d,) = diagnostics
+    assert d.code == "VH101" and "r_knee" in d.message and d.labels and d.help
 
 
 def test_at_end_of_a_named_segment_is_mirrored_too():

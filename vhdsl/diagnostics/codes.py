@@ -66,6 +66,8 @@ _TABLE = [
     Code("VH115", "structure.unknown-dof", E, "a DOF the joint does not declare"),
     Code("VH116", "structure.import-too-deep", E, "modules used in a chain deeper than the documented limit"),
     Code("VH117", "structure.tree-too-deep", E, "a joint tree deeper than the documented limit"),
+    Code("VH118", "structure.import-not-vh", E, "a `use` path that does not name a .vh file"),
+    Code("VH119", "structure.import-outside-project", E, "a relative `use` that leaves the project's folder"),
     # -- motion
     Code("VH401", "motion.dof-set-twice", E, "one DOF set twice in one key"),
     Code("VH402", "motion.keys-out-of-order", E, "a key earlier than the key before it"),

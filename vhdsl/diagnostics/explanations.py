@@ -308,6 +308,34 @@ joint j1001 of j1000 { at (0, 0.01, 0) m }   // the 1,001st joint of one chain
 ## Fix
 Shorten the chain, or split the figure into several skeletons.
 """,
+    "VH118": """
+## What it does
+Reports a `use` whose quoted path does not end in `.vh`.
+## Why
+Only .vh modules can be used; refusing other names before reading them means no other
+file's content is ever read, parsed or shown in a diagnostic (`use "../../etc/passwd"`).
+## Example
+```vh
+use "./limbs"
+```
+## Fix
+Name the module's file with its extension: `use "./limbs.vh"`.
+""",
+    "VH119": """
+## What it does
+Reports a relative `use` that resolves outside the project: the folder of the nearest
+`pyproject.toml`, `vhc.toml` or `.git` above the file that uses it (without one, the
+folder of the file the command was given).
+## Why
+A module should not reach out of its repository by `../..`; what a build reads stays
+inside what is checked in.
+## Example
+```vh
+use "../../other_project/arms.vh"
+```
+## Fix
+Put the other folder on `VHPATH` and `use` the module by name, or give an absolute path.
+""",
     "VH401": """
 ## What it does
 Reports one DOF set twice in one key (or two channels for the same DOF).

@@ -26,6 +26,9 @@ from vhdsl.syntax.grammar import data_dir
 from vhdsl.syntax.parser import parse_source
 
 
+#: A folder holding one of these is a project's root: a relative `use` stays inside it.
+PROJECT_MARKERS = ("pyproject.toml", "vhc.toml", ".git")
+
 #: How long a chain of `use` may be (a uses b uses c ...). Loading recurses once per
 #: link, so the bound keeps it far from Python's recursion limit; deeper is VH116.
 MAX_USE_DEPTH = 100
@@ -68,6 +71,8 @@ class Loader:
         self.sources: dict[str, SourceFile] = {}
         self.loaded: dict[Path, LoadedModule] = {}
         self.loading: list[Path] = []
+        self._roots: dict[Path, bool] = {}
+        self.main_folder: Path | None = None
         self.used_params: set[str] = set()
 
     def report(self, d: Diagnostic) -> None:
@@ -104,10 +109,14 @@ class Loader:
         source = SourceFile(display, text)
         self.sources[display] = source
         path = (directory or Path.cwd()) / (Path(display).name or "<input>")
+        if self.main_folder is None:
+            self.main_folder = path.resolve().parent
         return self._load_source(path.resolve(), source)
 
     def load(self, path: Path, display: str | None = None, use_span: Span | None = None) -> LoadedModule | None:
         resolved = path.resolve()
+        if self.main_folder is None:
+            self.main_folder = resolved.parent
         if resolved in self.loaded:
             return self.loaded[resolved]
         source = self.read(path, display or str(path), use_span)
@@ -221,9 +230,45 @@ class Loader:
         self.loaded[resolved] = loaded
         return loaded
 
+    def project_root(self, file: Path) -> Path:
+        """The folder of the nearest pyproject.toml, vhc.toml or .git above ``file``;
+        without one, the folder of the file the command was given."""
+        for folder in [file.parent, *file.parent.parents]:
+            if folder not in self._roots:
+                self._roots[folder] = any((folder / marker).exists() for marker in PROJECT_MARKERS)
+            if self._roots[folder]:
+                return folder
+        return self.main_folder or file.parent
+
     def use(self, decl: ast.UseDecl, importer: Path, source: SourceFile) -> LoadedModule | None:
+        if decl.path is not None and not decl.path.endswith(".vh"):
+            # Refused before reading: a `use` of any other file would echo its text
+            # into a diagnostic (`use "../../etc/passwd"`).
+            self.report(
+                diagnostic(
+                    "VH118",
+                    "a `use` path must name a .vh file",
+                    decl.target.span,
+                    help='name the module\'s file with its .vh extension, e.g. `use "./limbs.vh"`',
+                )
+            )
+            return None
         if decl.path is not None:
             target = (importer.parent / decl.path).resolve()
+            if not Path(decl.path).is_absolute():
+                root = self.project_root(importer).resolve()
+                allowed = [root] + [p.resolve() for p in module_search_path()]
+                if not any(_inside(target, folder) for folder in allowed):
+                    self.report(
+                        diagnostic(
+                            "VH119",
+                            f"this `use` leaves the project (`{root}`)",
+                            decl.target.span,
+                            help="a relative `use` stays inside the folder of the nearest pyproject.toml, vhc.toml or .git; "
+                            "add the other folder to VHPATH and `use` it by name, or give an absolute path",
+                        )
+                    )
+                    return None
             display = os.path.relpath(target) if not Path(decl.path).is_absolute() else decl.path
             if not target.is_file():
                 self.report(
