@@ -95,7 +95,7 @@ def check_fps(fps: float | None, durations=()) -> None:
     if fps is None:
         return
     if not (math.isfinite(fps) and 0 < fps <= MAX_FPS):
-        raise UsageError(f"--fps must be a positive number of at most {MAX_FPS:g}, not {fps:g}")
+        raise UsageError(f"--fps must be positive and at most {MAX_FPS:g}, not {fps:g}")
     for duration in durations:
         if duration * fps + 1 > MAX_SAMPLES:
             raise UsageError(

@@ -103,6 +103,12 @@ def test_long_chains_compile_to_every_target(tmp_path):
     xml.dom.minidom.parse(str(tmp_path / "c.x3d"))
 
 
+def test_back_ends_emit_as_deep_as_check_allows():
+    from vhdsl.backends import targets
+
+    assert targets.MAX_JOINT_DEPTH == MAX_JOINT_DEPTH
+
+
 def test_joint_tree_depth_limit(tmp_path):
     path = tmp_path / "deep.vh"
     path.write_text(chain(MAX_JOINT_DEPTH + 5))

@@ -70,6 +70,10 @@ def select(model, *, motion: str | None = None, all_motions: bool = False, skele
 #: a tree of that depth is written without a RecursionError.
 EMIT_STACK = 512 * 1024 * 1024
 FRAMES_PER_LEVEL = 40
+#: The deepest joint tree to emit: the semantic check's MAX_JOINT_DEPTH (a back end
+#: reads the IR only, so the number is repeated here; tests/robustness/test_limits.py
+#: holds the two equal).
+MAX_JOINT_DEPTH = 1000
 
 
 def emit_model(model, target: str, **options) -> str | bytes:
@@ -77,8 +81,6 @@ def emit_model(model, target: str, **options) -> str | bytes:
     joint tree the check accepts (see :data:`EMIT_STACK`)."""
     import sys
     import threading
-
-    from vhdsl.ir.skeleton import MAX_JOINT_DEPTH
 
     result: dict = {}
 

@@ -27,7 +27,6 @@ import numpy as np
 
 from vhdsl.ir.mass import MassProperties, centre_of_mass, segment_mass_properties
 from vhdsl.source import Span
-from vhdsl.semantic.model import MAX_JOINT_DEPTH  # noqa: F401 - re-exported for the back ends
 
 if TYPE_CHECKING:  # the semantic model is read, never imported at run time: importing
     # vhdsl.semantic would load the parser, which the IR must not depend on
