@@ -175,7 +175,17 @@ def test_vh940_has_help(capsys):
     assert found and all(d.get("help") for d in found)
 
 
-TRIGGERED_BY_TESTS_ABOVE = {"VH720", "VH902", "VH940"}
+def test_vh740_has_help(tmp_path, capsys):
+    path = tmp_path / "a.vh"
+    path.write_text("skeleton S { joint not_standard root { at (0, 1, 0) m; dof rx; segment odd_seg { length 0.5 m } } }\n")
+    capsys.readouterr()
+    out = tmp_path / "a.x3d"
+    assert main(["compile", str(path), "-o", str(out), "--x3d-version", "3.3", "--format", "json"]) == 0
+    found = [d for d in json.loads(capsys.readouterr().err) if d["code"] == "VH740"]
+    assert found and all(d.get("help") for d in found)
+
+
+TRIGGERED_BY_TESTS_ABOVE = {"VH720", "VH740", "VH902", "VH940"}
 #: Codes that only a missing tool triggers (ffmpeg, the viewer's npm files), which CI
 #: installs: their call sites are held to a help line by the static test below.
 NEEDS_A_MISSING_TOOL = {"VH941", "VH942"}

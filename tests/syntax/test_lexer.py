@@ -99,7 +99,7 @@ def _outcome(source: SourceFile, parse):
         module, problems = parse(source)
     except UnexpectedInput as error:
         return None, [(syntax_diagnostic(source, error, vh_parser.lark_parser()).code, error.pos_in_stream)]
-    except vh_parser._FrameTableError as error:
+    except vh_parser._StopParse as error:
         return None, [(error.diagnostic.code, error.diagnostic.span.start)]
     return (module.to_json() if module is not None else None), [(d.code, d.span.start) for d in problems]
 
