@@ -87,7 +87,7 @@ MAX_SAMPLES = 1_000_000
 MAX_TIME = 1e9
 
 
-def check_fps(fps: float | None, durations=()) -> None:
+def check_fps(fps: float | None, durations=(), wording: str = "positive") -> None:
     """Refuse an ``--fps`` that is not a positive finite rate up to MAX_FPS, or that
     would sample one of ``durations`` (s) more than MAX_SAMPLES times."""
     import math
@@ -95,7 +95,7 @@ def check_fps(fps: float | None, durations=()) -> None:
     if fps is None:
         return
     if not (math.isfinite(fps) and 0 < fps <= MAX_FPS):
-        raise UsageError(f"--fps must be positive and at most {MAX_FPS:g}, not {fps:g}")
+        raise UsageError(f"--fps must be {wording} and at most {MAX_FPS:g}, not {fps:g}")
     for duration in durations:
         if duration * fps + 1 > MAX_SAMPLES:
             raise UsageError(

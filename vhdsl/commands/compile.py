@@ -39,7 +39,7 @@ def register(sub) -> None:
 
 def run(args) -> int:
     params = parse_params(args.param)
-    check_fps(args.fps)
+    check_fps(args.fps, wording="a positive number")
     from vhdsl.backends.targets import SelectionError, emit_model, target_for
 
     target = args.target or target_for(args.output)
