@@ -16,21 +16,22 @@ PACKAGE = ROOT / "vhdsl"
 ALLOWED = {
     "source": set(),
     "files": set(),
+    "progress": set(),
     "_version": set(),
     "anthropometry": set(),
     "hanim": set(),
     "editors": set(),
     "diagnostics": {"source"},
     "syntax": {"source", "diagnostics"},
-    "semantic": {"source", "diagnostics", "syntax"},
+    "semantic": {"source", "diagnostics", "syntax", "importers"},
     "ir": {"source", "diagnostics", "semantic.model", "semantic.units"},
     "backends": {"source", "diagnostics", "ir", "files", "hanim"},
     "importers": {"source", "diagnostics", "syntax", "hanim"},
-    "rules": {"source", "diagnostics", "syntax", "semantic", "ir", "anthropometry"},
+    "rules": {"source", "diagnostics", "syntax", "importers", "semantic", "ir", "anthropometry"},
     "format": {"source", "diagnostics", "syntax", "files"},
     "pictures": {"source", "diagnostics", "ir", "files", "backends.scene"},
     "viewer": {"source", "diagnostics", "ir", "files", "backends", "pictures"},
-    "lsp": {"source", "diagnostics", "syntax", "semantic", "ir", "rules", "format", "anthropometry"},
+    "lsp": {"source", "diagnostics", "syntax", "importers", "semantic", "ir", "rules", "format", "anthropometry"},
 }
 TOP = {"cli", "commands", "__init__", "__main__"}  # the top layer may import anything
 

@@ -19,8 +19,14 @@ Mapping (docs/backends.md has the full table):
 from __future__ import annotations
 
 from vhdsl.backends import numbers
-from vhdsl.backends.scene import Options, bone_rotation, bone_scale, build_world, motion_contexts, world_context
+from vhdsl.backends.scene import Options, bone_rotation, bone_scale, build_world, motion_contexts, vrml_string, world_context
 from vhdsl.backends.templating import render
+
+
+def _original(name: str | None) -> str:
+    """VRML97 has no metadata nodes: an imported element's original name goes into
+    the comment beside it, quoted as a VRML string."""
+    return "" if name is None else f' (original "{vrml_string(name)}")'
 
 
 def build(skeleton, motion_irs, *, source: str, title: str, sources=None, options: Options = Options(), enabled_first=True) -> dict:
@@ -36,18 +42,18 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             segs.append(
                 {
                     "name": s.name,
-                    "comment": f"segment {s.name}, from {where.where(s.span)}{mass}",
+                    "comment": f"segment {s.name}{_original(s.original)}, from {where.where(s.span)}{mass}",
                     "bone": bone is not None and s.length > 0,
                     "rotation": fmt.rotation(bone_rotation(s.direction)),
                     "scale": fmt.vec(bone_scale(s.length, options.bone)),
                     "sites": [
-                        {"name": site.name, "where": where.where(site.span), "translation": fmt.vec(site.offset)}
+                        {"name": site.name + _original(site.original), "where": where.where(site.span), "translation": fmt.vec(site.offset)}
                         for site in world.sites_of.get(s.name, [])
                     ],
                 }
             )
         return {
-            "name": j.name,
+            "name": j.name + _original(j.original),
             "def": j.name,
             "where": where.where(j.span),
             "pad": "    " * depth,

@@ -156,6 +156,7 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
                 "name": s.name,
                 "field_name": seg_name,
                 "metadata": seg_meta,
+                "original": s.original,
                 "def": names.hanim(s.name),
                 "where": where.where(s.span),
                 "mass": None,
@@ -172,13 +173,20 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             for site in world.sites_of.get(s.name, []):
                 order["sites"].append(names.hanim(site.name))
                 seg["sites"].append(
-                    {"name": site.name, "def": names.hanim(site.name), "where": where.where(site.span), "translation": fmt.vec(Qj @ site.offset + cj)}
+                    {
+                        "name": site.name,
+                        "def": names.hanim(site.name),
+                        "where": where.where(site.span),
+                        "translation": fmt.vec(Qj @ site.offset + cj),
+                        "original": site.original,
+                    }
                 )
             segs.append(seg)
         return {
             "name": j.name,
             "field_name": joint_name,
             "metadata": joint_meta,
+            "original": j.original,
             "def": names.hanim(j.name),
             "where": where.where(j.span),
             "pad": "      " + "  " * depth,

@@ -8,6 +8,7 @@ default severity and a one-line summary. Codes are grouped by hundreds:
 * ``VH2xx`` anthropometry, ``VH3xx`` kinematics (the lint rule set);
 * ``VH4xx`` motion — keys, frames, durations, limits;
 * ``VH5xx`` style;
+* ``VH6xx`` import — a foreign file (BVH, ...) that cannot be read as it claims;
 * ``VH7xx`` formats in and out — what a back end (or an importer) has to change or
   cannot carry;
 * ``VH9xx`` the tool itself (I/O, internal errors).
@@ -37,7 +38,7 @@ class Code:
     doc: str = ""
 
 
-E, W = Severity.ERROR, Severity.WARNING
+E, W, N = Severity.ERROR, Severity.WARNING, Severity.NOTE
 
 _TABLE = [
     # -- syntax
@@ -91,6 +92,24 @@ _TABLE = [
     Code("VH459", "motion.no-mirror-image", E, "a DOF with no mirror image"),
     Code("VH460", "motion.weight-keys", E, "blend weight keys out of order or summing to zero"),
     # -- formats in and out
+    # -- import of BVH (VH601-VH629)
+    Code("VH601", "import.bvh-syntax", E, "a BVH hierarchy with something BVH does not allow at that point"),
+    Code("VH602", "import.bvh-braces", E, "unbalanced braces in a BVH hierarchy"),
+    Code("VH603", "import.bvh-unknown-channel", E, "a BVH channel name that is not one of the six"),
+    Code("VH604", "import.bvh-channel-count", E, "a CHANNELS count that disagrees with the names listed"),
+    Code("VH605", "import.bvh-missing-motion", E, "a BVH file without its MOTION section"),
+    Code("VH606", "import.bvh-frame-count", E, "a BVH frame count that disagrees with the rows"),
+    Code("VH607", "import.bvh-row-length", E, "a BVH frame row with the wrong number of values"),
+    Code("VH608", "import.bvh-not-a-number", E, "a value in a BVH file that is not a number"),
+    Code("VH609", "import.bvh-frame-time", E, "a zero, negative or missing BVH frame time"),
+    Code("VH610", "import.bvh-stature", W, "an imported figure implausibly small or tall: likely the wrong unit"),
+    Code("VH611", "import.bvh-duplicate-channel", E, "a BVH joint with the same channel twice"),
+    Code("VH612", "import.bvh-empty", E, "a file that does not start a BVH hierarchy"),
+    Code("VH613", "import.bvh-single-frame", W, "a BVH file of one frame, imported as two equal frames"),
+    # -- formats in and out (VH7xx): export to BVH (VH701-VH719)
+    Code("VH701", "formats.bvh-lossy", N, "what the BVH output leaves out"),
+    Code("VH702", "formats.bvh-inexact", W, "a joint whose DOFs BVH channels can only approximate"),
+    Code("VH703", "formats.bvh-empty", E, "a skeleton with nothing to write as BVH"),
     Code("VH720", "formats.inertia-raised", W, "principal moments of inertia raised so that MuJoCo accepts them"),
     # -- import of H-Anim X3D (VH630-VH659)
     Code("VH630", "import.x3d-not-xml", E, "an .x3d file that is not well-formed XML"),

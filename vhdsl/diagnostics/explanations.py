@@ -723,3 +723,7 @@ An `.mp4` needs an encoder that vhc does not ship; `.gif` needs only Pillow.
 Write a `.gif` instead, or install ffmpeg.
 """,
 }
+
+from vhdsl.diagnostics.explanations_bvh import EXPLANATIONS_BVH  # noqa: E402  (VH6xx, VH7xx)
+
+EXPLANATIONS.update(EXPLANATIONS_BVH)

@@ -17,7 +17,7 @@ every other keyword (``of at end dh dof key`` ...)     Keyword
 ``step linear slerp bspline``, ``about com|proximal|   Keyword.Constant
 distal``, ``carry all|position|none``, ``relative
 first|rest``
-units (``m cm mm H deg rad s ms % cycle kg BM Hz``)    Keyword.Type (as Pygments'
+units (``m cm mm in H deg rad s ms % cycle kg BM Hz``)    Keyword.Type (as Pygments'
                                                        CSS lexer does for units)
 skeleton name (declared, or after ``motion .. of``)    Name.Class
 joint name / motion name (declared)                    Name.Function
@@ -66,7 +66,7 @@ DECLARATION_KEYWORDS = ("skeleton", "joint", "segment", "site", "motion")
 #: Every other keyword of grammar/vh.lark (``use`` aside).
 OTHER_KEYWORDS = (
     "root", "of", "at", "end", "dh", "orient", "dof", "length", "direction", "mass",
-    "com", "gyration", "about", "mirror", "table", "profile", "duration", "loop",
+    "com", "gyration", "about", "mirror", "table", "profile", "original", "duration", "loop",
     "once", "interpolate", "key", "rate", "channels", "frames",
     # the motion algebra (`from EXPR`)
     "from", "then", "crossfade", "carry", "speed", "trim", "to", "offset", "repeat",
@@ -80,7 +80,7 @@ LAYER_REFERENCES = ("first", "rest")
 DH_NAMES = ("alpha", "theta", "a", "d")
 DOF_AXES = ("rx", "ry", "rz", "tx", "ty", "tz")
 #: Unit words (``%`` is matched on its own); longest first so ``ms`` beats ``m``.
-UNITS = ("cycle", "deg", "rad", "cm", "mm", "ms", "kg", "Hz", "BM", "m", "s", "H")
+UNITS = ("cycle", "deg", "rad", "cm", "mm", "in", "ms", "kg", "Hz", "BM", "m", "s", "H")
 
 _NAME = r"[A-Za-z_][A-Za-z0-9_]*"
 _END_OF_WORD = r"(?![A-Za-z0-9_])"

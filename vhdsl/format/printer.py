@@ -45,6 +45,11 @@ _NUMBER = re.compile(rb"(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
 _PRECEDENCE = {"+": 1, "-": 1, "*": 2, "/": 2}
 
 
+def quote(text: str) -> str:
+    """``text`` as a .vh string: `"` and `\\` escaped, everything else as is."""
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
 class FormatterBug(Exception):
     """The printer lost or duplicated a comment: a bug in vhc, never the input's fault."""
 
@@ -460,7 +465,11 @@ class _Printer:
         return self.simple(node, indent, code)
 
     def print_SiteDecl(self, node, indent):
-        return self.simple(node, indent, f"site {node.name.value} at {self.target(node.target)}")
+        original = f" original {quote(node.original.name)}" if node.original is not None else ""
+        return self.simple(node, indent, f"site {node.name.value} at {self.target(node.target)}{original}")
+
+    def print_OriginalDecl(self, node, indent):
+        return self.simple(node, indent, f"original {quote(node.name)}")
 
     def print_FromDecl(self, node: ast.FromDecl, indent: int) -> Line:
         flat = f"from {self.motion_expr(node.source)}"

@@ -59,7 +59,8 @@ class JointIR:
     """One joint: ``index`` in parents-first order; ``parent`` index or −1;
     ``offset`` (3,) m in the parent's frame; ``rest_rotation`` (3, 3); ``dofs`` indices
     into the skeleton's DOFs, in the order they apply; ``placement`` "root" | "vector" |
-    "end" | "dh"; ``mirror_of`` the joint this one mirrors, if any."""
+    "end" | "dh"; ``mirror_of`` the joint this one mirrors, if any; ``original`` the
+    name it had in an imported file, when that was not a vhdsl name."""
 
     name: str
     index: int
@@ -70,6 +71,7 @@ class JointIR:
     placement: str
     span: Span
     mirror_of: str | None = None
+    original: str | None = None
 
 
 @dataclass(frozen=True)
@@ -95,6 +97,7 @@ class SegmentIR:
     mass_properties: MassProperties
     span: Span
     spans: dict = field(default_factory=dict)
+    original: str | None = None
 
     @property
     def end(self) -> np.ndarray:
@@ -104,13 +107,14 @@ class SegmentIR:
 @dataclass(frozen=True)
 class SiteIR:
     """A named point: ``offset`` (3,) m in the frame of joint ``joint`` (index), on
-    segment ``segment``."""
+    segment ``segment``; ``original`` its name in an imported file, if not ``name``."""
 
     name: str
     segment: str
     joint: int
     offset: np.ndarray
     span: Span
+    original: str | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -331,6 +335,7 @@ def lower_skeleton(skeleton: sem.Skeleton) -> SkeletonIR:
                 joint.placement,
                 joint.span,
                 joint.mirror_of,
+                joint.original,
             )
         )
         for segment in joint.segments:
@@ -351,10 +356,11 @@ def lower_skeleton(skeleton: sem.Skeleton) -> SkeletonIR:
                     props,
                     segment.span,
                     dict(segment.spans),
+                    segment.original,
                 )
             )
             for site in segment.sites:
-                sites.append(SiteIR(site.name, segment.name, i, _frozen(site.offset), site.span))
+                sites.append(SiteIR(site.name, segment.name, i, _frozen(site.offset), site.span, site.original))
     return SkeletonIR(
         skeleton.name,
         tuple(joints),

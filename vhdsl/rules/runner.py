@@ -1,6 +1,7 @@
 """Run the full check and then the lint rules over files and folders.
 
-:func:`lint_paths` expands the paths (a folder means every ``*.vh`` below it, sorted;
+:func:`lint_paths` expands the paths (a folder means every ``*.vh`` below it, and every
+file an importer reads, such as ``*.bvh``, sorted;
 folders whose names start with ``.`` and ``node_modules`` / ``__pycache__`` are
 skipped), lints each file — in worker processes with ``jobs > 1`` — and returns the
 diagnostics in a stable order: files in the order found, then each file's findings by
@@ -21,6 +22,7 @@ import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from vhdsl.importers import is_foreign
 from vhdsl.diagnostics.model import Diagnostic
 from vhdsl.rules.config import UNSILENCEABLE, Config
 
@@ -58,7 +60,7 @@ def collect_files(paths: list[str]) -> tuple[list[str], list[Diagnostic]]:
             found = []
             for folder, subfolders, names in os.walk(path):
                 subfolders[:] = sorted(d for d in subfolders if not d.startswith(".") and d not in SKIPPED_FOLDERS)
-                found.extend(Path(folder) / n for n in names if n.endswith(".vh"))
+                found.extend(Path(folder) / n for n in names if n.endswith(".vh") or is_foreign(n))
             for file in sorted(found, key=lambda p: p.relative_to(path).parts):
                 add(file, str(file))
         elif path.is_file():

@@ -19,6 +19,7 @@ from vhdsl.semantic.model import Motion, Program, Skeleton
 from vhdsl.semantic.compose import build_composed, from_decl
 from vhdsl.semantic.motion import build_motion
 from vhdsl.diagnostics.suggest import did_you_mean
+from vhdsl.importers import ImportOptions, import_source, is_foreign
 from vhdsl.semantic.skeleton import build_skeleton
 from vhdsl.source import SourceFile, Span
 from vhdsl.syntax import ast
@@ -65,8 +66,9 @@ class LoadedModule:
 class Loader:
     """Loads a module graph. ``diagnostics`` and ``sources`` collect across files."""
 
-    def __init__(self, params: dict[str, float] | None = None):
+    def __init__(self, params: dict[str, float] | None = None, import_options: ImportOptions | None = None):
         self.params = params or {}
+        self.import_options = import_options or ImportOptions()
         self.diagnostics: list[Diagnostic] = []
         self.sources: dict[str, SourceFile] = {}
         self.loaded: dict[Path, LoadedModule] = {}
@@ -126,7 +128,12 @@ class Loader:
 
     def _load_source(self, resolved: Path, source: SourceFile) -> LoadedModule:
         self.loading.append(resolved)
-        module, errors = parse_source(source)
+        if is_foreign(source.path):
+            # A foreign file (BVH, ...) is read by its importer into the same AST, with
+            # spans into the file itself, so every later diagnostic points into it.
+            module, errors, _ = import_source(source, self.import_options)
+        else:
+            module, errors = parse_source(source)
         self.diagnostics.extend(errors)
         loaded = LoadedModule(resolved, source, module, ok=module is not None)
         if module is not None:
@@ -341,9 +348,10 @@ def _inside(path: Path, folder: Path) -> bool:
         return False
 
 
-def analyze_file(path: str | Path, params: dict[str, float] | None = None):
-    """Load and check ``path``. Returns (Program or None, diagnostics, sources)."""
-    loader = Loader(params)
+def analyze_file(path: str | Path, params: dict[str, float] | None = None, import_options: ImportOptions | None = None):
+    """Load and check ``path`` (a .vh module, or a file an importer reads: .bvh).
+    Returns (Program or None, diagnostics, sources)."""
+    loader = Loader(params, import_options)
     loaded = loader.load(Path(path), str(path))
     return _finish(loader, loaded, str(path))
 

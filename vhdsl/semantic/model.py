@@ -42,12 +42,14 @@ class Dof:
 
 @dataclass
 class Site:
-    """A named point on a segment: ``offset`` (3,) in the joint's frame, metres."""
+    """A named point on a segment: ``offset`` (3,) in the joint's frame, metres;
+    ``original`` the name it had in an imported file (None when ``name`` is it)."""
 
     name: str
     segment: str
     offset: np.ndarray
     span: Span
+    original: str | None = None
 
 
 @dataclass
@@ -68,6 +70,7 @@ class Segment:
     gyration_about: str = "com"
     sites: list[Site] = field(default_factory=list)
     spans: dict[str, Span] = field(default_factory=dict)  # property -> where it was written
+    original: str | None = None  # the name in an imported file, when not ``name``
 
     @property
     def end(self) -> np.ndarray:
@@ -80,7 +83,8 @@ class Joint:
     """One joint. ``parent`` None for the root; ``offset`` (3,) rest translation from
     the parent joint in the parent's frame (m); ``rest_rotation`` (3, 3); ``dofs`` in the
     order they apply; ``placement`` how the offset was given ("root", "vector", "end",
-    "dh"); ``mirror_of`` the joint this one mirrors (None if declared directly)."""
+    "dh"); ``mirror_of`` the joint this one mirrors (None if declared directly);
+    ``original`` the name it had in an imported file (None when ``name`` is it)."""
 
     name: str
     parent: str | None
@@ -93,6 +97,7 @@ class Joint:
     placement: str = "vector"
     mirror_of: str | None = None
     mirror_span: Span | None = None
+    original: str | None = None
 
     def dof(self, name: str) -> Dof | None:
         return next((d for d in self.dofs if d.name == name), None)

@@ -241,7 +241,9 @@ class SkeletonBuilder:
             seen[type(item)] = item
             name = type(item).__name__.removesuffix("Decl").lower()
             segment.spans[name] = item.span
-            if isinstance(item, ast.LengthDecl):
+            if isinstance(item, ast.OriginalDecl):
+                segment.original = item.name
+            elif isinstance(item, ast.LengthDecl):
                 length = self._positive(item.value, LENGTH, f"the length of `{decl.name.value}`")
                 if length is not None:
                     segment.length = length
@@ -302,7 +304,8 @@ class SkeletonBuilder:
             else:
                 offset = self._eval(units.expect_vector, site.target, self.scope, LENGTH, f"the position of site `{site.name.value}`")
                 offset = np.array(offset) if offset is not None else np.zeros(3)
-            segment.sites.append(Site(site.name.value, decl.name.value, np.asarray(offset, dtype=float), site.span))
+            original = site.original.name if site.original is not None else None
+            segment.sites.append(Site(site.name.value, decl.name.value, np.asarray(offset, dtype=float), site.span, original))
         return segment
 
     def _duplicate_property(self, item: ast.Node, first: ast.Node) -> None:
@@ -326,8 +329,14 @@ class SkeletonBuilder:
         orient: ast.OrientDecl | None = None
         dof_decls: list[ast.DofDecl] = []
         segments: list[Segment] = []
+        original: ast.OriginalDecl | None = None
         for item in decl.items:
-            if isinstance(item, (ast.AtDecl, ast.DhDecl)):
+            if isinstance(item, ast.OriginalDecl):
+                if original is not None:
+                    self._duplicate_property(item, original)
+                    continue
+                original = item
+            elif isinstance(item, (ast.AtDecl, ast.DhDecl)):
                 if placement is not None:
                     self._duplicate_property(item, placement)
                     continue
@@ -401,6 +410,7 @@ class SkeletonBuilder:
             decl.span,
             decl.name.span,
             placement=kind,
+            original=original.name if original is not None else None,
         )
         return joint, pending
 

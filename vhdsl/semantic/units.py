@@ -69,6 +69,7 @@ UNITS: dict[str, tuple[float, Dim]] = {
     "m": (1.0, LENGTH),
     "cm": (0.01, LENGTH),
     "mm": (0.001, LENGTH),
+    "in": (0.0254, LENGTH),  # the inch: BVH files from US tools come in inches
     "deg": (math.pi / 180.0, ANGLE),
     "rad": (1.0, ANGLE),
     "s": (1.0, TIME),
@@ -234,9 +235,9 @@ def expect(node, scope: Scope, dim: Dim, what: str) -> float:
         )
     hint = ""
     if dim == ANGLE and value.dim == LENGTH:
-        hint = "angles take deg or rad; m, cm, mm and H are lengths"
+        hint = "angles take deg or rad; m, cm, mm, in and H are lengths"
     elif dim == LENGTH and value.dim == ANGLE:
-        hint = "lengths take m, cm, mm or H (fraction of body height); deg and rad are angles"
+        hint = "lengths take m, cm, mm, in or H (fraction of body height); deg and rad are angles"
     elif dim == NONE:
         hint = "this property is a plain fraction: remove the unit"
     elif dim in EXAMPLE_UNIT:

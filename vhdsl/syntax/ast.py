@@ -227,14 +227,24 @@ class GyrationDecl(Node):
     about: Literal["com", "proximal", "distal"] = "com"
 
 
+class OriginalDecl(Node):
+    """``original "mixamorig:Hips"``: the name an imported joint, segment or site had
+    in its own file, kept because it is not a vhdsl name (or not a unique one).
+    ``name`` is the unquoted text, exactly as the foreign file spelled it."""
+
+    name: str
+
+
 class SiteDecl(Node):
-    """``site NAME at (x, y, z)`` or ``site NAME at end``."""
+    """``site NAME at (x, y, z)`` or ``site NAME at end``, optionally followed by
+    ``original "..."``."""
 
     name: Ident
     target: Union[Vector, EndRef]
+    original: OriginalDecl | None = None
 
 
-SegmentItem = Union[LengthDecl, DirectionDecl, MassDecl, ComDecl, GyrationDecl, SiteDecl]
+SegmentItem = Union[LengthDecl, DirectionDecl, MassDecl, ComDecl, GyrationDecl, SiteDecl, OriginalDecl]
 
 
 class SegmentDecl(Node):
@@ -244,7 +254,7 @@ class SegmentDecl(Node):
     items: list[SegmentItem]
 
 
-JointItem = Union[AtDecl, DhDecl, OrientDecl, DofDecl, SegmentDecl]
+JointItem = Union[AtDecl, DhDecl, OrientDecl, DofDecl, SegmentDecl, OriginalDecl]
 
 
 class JointDecl(Node):

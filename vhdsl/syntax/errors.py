@@ -19,7 +19,7 @@ TERMINAL_WORDS = {
     "NAME": "a name",
     "NUMBER": "a number",
     "STRING": 'a quoted path such as "./limbs.vh"',
-    "UNIT": "a unit (m, cm, mm, H, deg, rad, s, ms, %, cycle, kg, BM, Hz)",
+    "UNIT": "a unit (m, cm, mm, in, H, deg, rad, s, ms, %, cycle, kg, BM, Hz)",
     "DOF_AXIS": "a DOF (rx, ry, rz, tx, ty, tz)",
     "DH_NAME": "a Denavit–Hartenberg parameter (a, alpha, d, theta)",
     "GYRATION_REF": "`com`, `proximal` or `distal`",
@@ -57,7 +57,7 @@ def _hint(token, expected: set[str], parser: Lark) -> str:
         if suggestion:
             return suggestion
     if "UNIT" in expected and found == "NAME":
-        return "units are m, cm, mm, H (body height), deg, rad, s, ms, % or cycle, kg, BM (body mass) and Hz"
+        return "units are m, cm, mm, in, H (body height), deg, rad, s, ms, % or cycle, kg, BM (body mass) and Hz"
     if "DOF_AXIS" in expected:
         return "DOFs are rx, ry, rz (rotations) and tx, ty, tz (translations) about the joint's axes"
     return _REFERENCE
@@ -194,7 +194,7 @@ def _unclosed(source: SourceFile, token) -> Diagnostic | None:
 
 def _char_hint(shown: str, expected) -> str:
     if "UNIT" in expected:
-        return "units are m, cm, mm, H (body height), deg, rad, s, ms, % or cycle, kg, BM (body mass) and Hz"
+        return "units are m, cm, mm, in, H (body height), deg, rad, s, ms, % or cycle, kg, BM (body mass) and Hz"
     if "DOF_AXIS" in expected:
         return "DOFs are rx, ry, rz (rotations) and tx, ty, tz (translations) about the joint's axes"
     if shown == "#":

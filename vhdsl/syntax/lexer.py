@@ -29,7 +29,7 @@ from lark.lexer import Lexer
 # Word terminals of the grammar: (terminal, its words). Checked against the grammar by
 # tests/syntax/test_lexer.py, so the two cannot drift apart.
 WORD_TERMINALS = (
-    ("UNIT", frozenset({"m", "cm", "mm", "deg", "rad", "s", "ms", "kg", "Hz", "H", "BM", "cycle"})),
+    ("UNIT", frozenset({"m", "cm", "mm", "in", "deg", "rad", "s", "ms", "kg", "Hz", "H", "BM", "cycle"})),
     ("DOF_AXIS", frozenset({"rx", "ry", "rz", "tx", "ty", "tz"})),
     ("DH_NAME", frozenset({"a", "alpha", "d", "theta"})),
     ("GYRATION_REF", frozenset({"com", "proximal", "distal"})),

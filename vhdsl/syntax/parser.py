@@ -234,8 +234,14 @@ class _Builder:
         return children[0]
 
     def site_decl(self, meta, children):
-        name, target = children
-        return _make(ast.SiteDecl, span=self._span(meta), name=self._ident(name), target=target)
+        name, target, *original = children
+        return _make(ast.SiteDecl, span=self._span(meta), name=self._ident(name), target=target, original=original[0] if original else None)
+
+    def original_decl(self, meta, children):
+        return children[0]
+
+    def original_name(self, meta, children):
+        return _make(ast.OriginalDecl, span=self._span(meta), name=_unquote(children[0]))
 
     def mirror_decl(self, meta, children):
         return _make(ast.MirrorDecl, span=self._span(meta), joint=self._ident(children[0]))

@@ -7,6 +7,8 @@ skeleton units(
 //               ^^ keyword.other.unit.length.vh
 //                         ^^ keyword.other.unit.length.vh
 //                                     ^ keyword.other.unit.length.vh
+  i1 = 3 in,
+//       ^^ keyword.other.unit.length.vh
   e = 90 deg, f = 1.5 rad,
 //       ^^^ keyword.other.unit.angle.vh
 //                    ^^^ keyword.other.unit.angle.vh

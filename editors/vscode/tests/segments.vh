@@ -49,6 +49,12 @@ skeleton leg_demo(height = 1.8 m, body_mass = 75 kg) {
 //         ^^^^^ entity.name.label.site.vh
 //                      ^^ keyword.other.of.vh
 //                         ^^^^^^^ variable.other.segment.vh
+      site l_toe at (0, -1, 0) cm original "Left Toe"
+//                                ^^^^^^^^ keyword.other.original.vh
+//                                         ^^^^^^^^^^ string.quoted.double.vh
+      original "mixamorig:LeftUpLeg"
+//    ^^^^^^^^ keyword.other.original.vh
+//             ^^^^^^^^^^^^^^^^^^^^^ string.quoted.double.vh
     }
     segment l_shank { length height * 0.246; mass 3.5 kg; }
 //  ^^^^^^^ keyword.declaration.segment.vh

@@ -22,6 +22,7 @@ skeleton Arm(height = 1.75 m, body_mass = 70 kg, reach = 0.4 * height + 2 cm) {
     }
   }
   joint l_shoulder of l_clavicle {
+    original "mixamorig:LeftArm"
     at end of l_collar
     dof rx [-180 deg, 60 deg], ry [-90 deg, 90 deg], rz [-0.5 rad, 3.1 rad]
     segment l_upperarm {
@@ -29,7 +30,8 @@ skeleton Arm(height = 1.75 m, body_mass = 70 kg, reach = 0.4 * height + 2 cm) {
       mass 2 kg
       com 0.5506
       gyration 0.542 about proximal
-      site l_deltoid at (0.02, -0.05, 0) m
+      site l_deltoid at (0.02, -0.05, 0) m original "Left \"Deltoid\" \\ mark";
+      original "Left Upper Arm"
     }
   }
   joint l_elbow of l_shoulder {

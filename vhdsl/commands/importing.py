@@ -1,0 +1,83 @@
+"""`vhc import FILE.bvh [-o OUT.vh] [--unit cm|mm|m|in] [--lenient]`: a foreign file as
+a canonical .vh module (one skeleton, one dense motion), on standard output or in OUT.
+
+The importer's diagnostics (at the foreign file's line and column) go to stderr; on an
+error nothing is written and an existing OUT is left untouched. The text is checked
+once more as .vh before it is written: a module that does not check is a bug in vhc
+(VH902), never handed to the user.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, UsageError, exit_for, print_diagnostics
+
+UNITS = ("cm", "mm", "m", "in")
+
+
+def register(sub) -> None:
+    command = sub.add_parser(
+        "import",
+        help="convert a BVH file to a .vh module",
+        description="Read a BVH file and write the same skeleton and motion as a canonical .vh module. "
+        "Every other command also reads .bvh directly; this makes the .vh to edit.",
+        epilog="Exit status: 0 written, 1 the file has errors (nothing written), 2 usage, I/O or internal error.",
+    )
+    command.add_argument("file", metavar="FILE", help="a .bvh file")
+    command.add_argument("-o", "--output", metavar="OUT", help="write the .vh here (default: standard output)")
+    command.add_argument("--unit", choices=UNITS, default="cm", help="the length unit of the file's numbers; BVH has none (default: cm)")
+    command.add_argument("--lenient", action="store_true", help="accept a frame count that disagrees with the rows, with a warning")
+    command.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
+    command.set_defaults(handler=run)
+
+
+def run(args) -> int:
+    from pathlib import Path
+
+    from vhdsl.diagnostics import diagnostic
+    from vhdsl.importers import ImportOptions, import_text, is_foreign
+
+    if not is_foreign(args.file):
+        raise UsageError(f"`{args.file}` is not a file vhc imports (it reads .bvh)")
+    if not Path(args.file).is_file():
+        why = "is a folder" if Path(args.file).is_dir() else "does not exist"
+        print_diagnostics([diagnostic("VH901", f"cannot read `{args.file}`: it {why}", None)], {}, args.format)
+        return EXIT_FAILURE
+    from vhdsl.progress import Progress
+
+    with Progress(f"importing {Path(args.file).name}") as progress:
+        text, diagnostics, sources = import_text(args.file, ImportOptions(unit=args.unit, lenient=args.lenient))
+        progress.step()
+        status = exit_for(diagnostics)
+        if text is not None and status == EXIT_OK:
+            problem = _self_check(text, args.output or "<stdout>.vh")
+            if problem is not None:
+                print_diagnostics(diagnostics, sources, args.format)
+                sys.stderr.write(f"internal error[VH902]: the imported module does not check: {problem}\n")
+                return EXIT_FAILURE
+    print_diagnostics(diagnostics, sources, args.format)
+    if text is None or status != EXIT_OK:
+        return status if status != EXIT_OK else EXIT_ERRORS
+    if args.output is None:
+        sys.stdout.write(text)
+        return EXIT_OK
+    from vhdsl.files import write_atomic
+
+    try:
+        write_atomic(args.output, text.encode("utf-8"))
+    except OSError as error:
+        print_diagnostics([diagnostic("VH901", f"cannot write `{args.output}`: {error.strerror or error}", None)], {}, args.format)
+        return EXIT_FAILURE
+    if args.format == "text":
+        sys.stderr.write(f"vhc: wrote {args.output}\n")
+    return EXIT_OK
+
+
+def _self_check(text: str, path: str) -> str | None:
+    """None when ``text`` checks as .vh without errors, else the first error."""
+    from vhdsl.semantic import analyze_text
+
+    _, diagnostics, _ = analyze_text(text, path)
+    errors = [d for d in diagnostics if d.is_error]
+    return errors[0].message if errors else None
