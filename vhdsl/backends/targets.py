@@ -3,8 +3,8 @@
 
 A target is ``vrml97`` (``.wrl``), ``x3d`` (``.x3d``, XML encoding), ``x3dv``
 (``.x3dv``, X3D classic VRML encoding of the same HAnimHumanoid), ``gltf`` (``.gltf``,
-glTF 2.0 JSON with the buffer embedded), ``glb`` (``.glb``, binary glTF) or
-``mjcf`` (MuJoCo XML; no extension implies it, since ``.xml`` could be anything).
+glTF 2.0 JSON with the buffer embedded), ``glb`` (``.glb``, binary glTF),
+``bvh`` (``.bvh``, Biovision Hierarchy motion capture) or ``mjcf`` (MuJoCo XML; no extension implies it, since ``.xml`` could be anything).
 Text targets return ``str``, binary ones ``bytes``.
 """
 
@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from vhdsl.backends.scene import Options, display_path
 
-EXTENSIONS = {".wrl": "vrml97", ".x3d": "x3d", ".x3dv": "x3dv", ".gltf": "gltf", ".glb": "glb"}
-TARGETS = ("vrml97", "x3d", "x3dv", "gltf", "glb", "mjcf")
+EXTENSIONS = {".wrl": "vrml97", ".x3d": "x3d", ".x3dv": "x3dv", ".gltf": "gltf", ".glb": "glb", ".bvh": "bvh"}
+TARGETS = ("vrml97", "x3d", "x3dv", "gltf", "glb", "mjcf", "bvh")
 
 
 class SelectionError(ValueError):
@@ -108,7 +108,7 @@ def emit_model(model, target: str, **options) -> str | bytes:
 
 def emit_tree(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True, warnings: list | None = None, animation: str = "interpolators") -> str | bytes:
     """The text (or, for glTF, bytes) of ``model`` compiled to ``target``. Warnings and
-    notes a back end has (MJCF: VH720; X3D 3.3: VH740) are appended to ``warnings`` when
+    notes a back end has (MJCF: VH720; X3D 3.3: VH740; BVH: VH701, VH702) are appended to ``warnings`` when
     it is a list. Raises :class:`SelectionError`, or
     :class:`vhdsl.diagnostics.CompileError` when a name cannot be written."""
     from vhdsl.backends import names
@@ -116,6 +116,10 @@ def emit_tree(model, target: str, *, motion=None, all_motions=False, skeleton=No
     if target not in TARGETS:
         raise SelectionError(f"target must be one of {', '.join(TARGETS)}, not {target!r}")
     sk, motions = select(model, motion=motion, all_motions=all_motions, skeleton=skeleton)
+    if target == "bvh":
+        from vhdsl.backends import bvh
+
+        return bvh.emit(sk, motions[:1], fps=fps, report=warnings.append if warnings is not None else None)
     if check_names and target not in ("gltf", "glb", "mjcf"):  # names there are free text
         problems = names.check_names(sk, motions, prefixed=(target in ("x3d", "x3dv")))
         if problems:

@@ -10,7 +10,7 @@ from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, UsageError, check_fps,
 def register(sub) -> None:
     p = sub.add_parser(
         "compile",
-        help="compile a file to VRML97 (.wrl), X3D/H-Anim (.x3d, .x3dv), glTF 2.0 (.gltf, .glb) or MuJoCo MJCF (--target mjcf)",
+        help="compile a file to VRML97 (.wrl), X3D/H-Anim (.x3d, .x3dv), glTF 2.0 (.gltf, .glb), BVH (.bvh) or MuJoCo MJCF (--target mjcf)",
         description=(
             "Compile a .vh file to a VRML97 world, an X3D HAnimHumanoid, a skinned glTF 2.0 asset or a MuJoCo model. The output is "
             "written atomically: on any error nothing is written and an existing OUT is left as it was."
@@ -18,7 +18,7 @@ def register(sub) -> None:
     )
     p.add_argument("file", metavar="FILE")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file (- for standard output); its extension picks the target unless --target is given")
-    p.add_argument("--target", choices=["vrml97", "x3d", "x3dv", "gltf", "glb", "mjcf"], help="vrml97 (.wrl), x3d (.x3d, XML), x3dv (.x3dv, classic encoding), gltf (.gltf, JSON), glb (.glb, binary glTF) or mjcf (MuJoCo XML; give it for a .xml)")
+    p.add_argument("--target", choices=["vrml97", "x3d", "x3dv", "gltf", "glb", "mjcf", "bvh"], help="vrml97 (.wrl), x3d (.x3d, XML), x3dv (.x3dv, classic encoding), gltf (.gltf, JSON), glb (.glb, binary glTF), bvh (.bvh) or mjcf (MuJoCo XML; give it for a .xml)")
     which = p.add_mutually_exclusive_group()
     which.add_argument("--motion", metavar="NAME", help="the motion to write (default: the file's first motion)")
     which.add_argument("--all-motions", action="store_true", help="every motion of the skeleton (X3D: one TimeSensor each, only the first enabled; glTF: one animation each)")
@@ -46,7 +46,7 @@ def run(args) -> int:
     if target is None and args.output == "-":
         raise UsageError("with `-o -` (standard output) give the target: --target vrml97, x3d, x3dv, gltf, glb or mjcf")
     if target is None:
-        raise UsageError(f"cannot tell the target from `{args.output}`: name it .wrl, .x3d, .x3dv, .gltf or .glb, or give --target (mjcf for MuJoCo)")
+        raise UsageError(f"cannot tell the target from `{args.output}`: name it .wrl, .x3d, .x3dv, .gltf, .glb or .bvh, or give --target (mjcf for MuJoCo)")
     if args.x3d_version and target not in ("x3d", "x3dv"):
         raise UsageError("--x3d-version applies to the x3d and x3dv targets only")
 
