@@ -212,6 +212,9 @@ def animate(motion, fps: float | None = None) -> MotionKeys:
         has_translation = any(kinds[d] == "translation" for d in dofs)
         plans.append((joint, times, has_rotation, has_translation))
 
+    if motion.rate is not None and motion.interpolation != "step" and duration > 0.0 and plans:
+        return _dense_keys(motion, skeleton, poses, plans, dof_times, duration, fps, height)
+
     # A composed motion (vhdsl.ir.compose) is tried too: its candidate keys are its
     # operands' keys carried through, and the check below decides joint by joint.
     can_be_exact = motion.interpolation in ("linear", "slerp", "composed") and duration > 0.0
@@ -268,6 +271,91 @@ def animate(motion, fps: float | None = None) -> MotionKeys:
             )
         )
     return MotionKeys(motion.name, skeleton, duration, bool(motion.loop), motion.interpolation, motion.span, fps, tuple(out))
+
+
+def _dense_keys(motion, skeleton, poses, plans, dof_times, duration: float, fps: float, height: float) -> MotionKeys:
+    """Keys of a dense motion (a frame table), linear in its frames.
+
+    A capture's frames are already its samples: every joint is keyed at the frame
+    times (the motion's own rate) rather than checked round after round at the union
+    of all keys, which at mocap scale (72,000 frames × 17 joints) cost minutes and
+    gigabytes. Joints whose structure makes the browser exact between frames
+    (:func:`_exact_by_structure`) are marked exact; the others are checked once in
+    the middle of every frame interval — one evaluation of the IR there — and an
+    interval where the browser's slerp strays from the IR by more than
+    :data:`SAMPLED_TOLERANCE` × height (a rotation error counted times the joint's
+    :func:`reach`) gets its midpoint as a key, up to :data:`_MAX_REFINE` times, each
+    round evaluating only the new midpoints of the intervals just split.
+    """
+    exact = _exact_by_structure(skeleton, motion, poses, plans, dof_times, duration)
+    frames = motion.key_times()
+    frames = frames[frames <= duration]
+    rest = [joint.index for joint, _, _, _ in plans if joint.index not in exact]
+    flags = {joint.index: (r, t) for joint, _, r, t in plans}
+    tolerance = SAMPLED_TOLERANCE * height
+    lever = reach(skeleton) if rest else None
+    q_frames = poses.at(frames)
+    at_frames = local_transforms(skeleton, q_frames, rest) if rest else {}
+    keys: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {j: (frames, *at_frames[j]) for j in rest}
+    # Intervals still to check, per joint: (left key index) into that joint's keys.
+    pending = {j: np.arange(len(frames) - 1) for j in rest}
+    for _ in range(_MAX_REFINE):
+        pending = {j: i for j, i in pending.items() if len(i)}
+        if not pending:
+            break
+        mids_of = {j: 0.5 * (keys[j][0][i] + keys[j][0][i + 1]) for j, i in pending.items()}
+        union = np.unique(np.concatenate(list(mids_of.values())))
+        local = local_transforms(skeleton, motion.sample(times=union).values, list(pending))
+        following = {}
+        for j, left in pending.items():
+            t, rk, pk = keys[j]
+            has_r, has_t = flags[j]
+            m = mids_of[j]
+            mi = np.searchsorted(union, m)
+            rm, pm = local[j][0][mi], local[j][1][mi]
+            u = 0.5
+            error = np.zeros(len(m))
+            if has_r:
+                qk = _quaternions(rk)
+                between = rot.quaternion_to_matrix(rot.slerp(qk[left], qk[left + 1], np.full(len(m), u)))
+                error += _rotation_error(between, rm) * lever[j]
+            if has_t:
+                error += np.linalg.norm(pk[left] * (1 - u) + pk[left + 1] * u - pm, axis=-1)
+            bad = np.flatnonzero(error > tolerance)
+            if not len(bad):
+                continue
+            # Insert the bad midpoints after their left keys, then check both halves.
+            where = left[bad] + 1
+            t = np.insert(t, where, m[bad])
+            rk = np.insert(rk, where, rm[bad], axis=0)
+            pk = np.insert(pk, where, pm[bad], axis=0)
+            keys[j] = (t, rk, pk)
+            new = where + np.arange(len(where))  # their indices after insertion
+            following[j] = np.sort(np.concatenate([new - 1, new]))
+        pending = following
+    exact_keys = {}
+    if exact:
+        union = np.unique(np.concatenate(list(exact.values())))
+        local = local_transforms(skeleton, poses.at(union), list(exact))
+        for j, t in exact.items():
+            idx = np.searchsorted(union, t)
+            exact_keys[j] = (t, local[j][0][idx], local[j][1][idx])
+    out = []
+    for joint, times, has_rotation, has_translation in plans:
+        t, r, p = exact_keys[joint.index] if joint.index in exact_keys else keys[joint.index]
+        out.append(
+            JointKeys(
+                joint.index,
+                joint.name,
+                t,
+                np.ascontiguousarray(r) if has_rotation else None,
+                np.ascontiguousarray(p) if has_translation else None,
+                joint.index in exact,
+                len(times),
+            )
+        )
+    rate = float(motion.rate)
+    return MotionKeys(motion.name, skeleton, duration, bool(motion.loop), motion.interpolation, motion.span, rate, tuple(out))
 
 
 def _merge_times(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -42,6 +42,7 @@ import numpy as np
 from vhdsl.diagnostics import Diagnostic, Label, diagnostic
 from vhdsl.source import SourceFile, Span
 from vhdsl.syntax import ast
+from vhdsl.syntax.frames import values_per_line
 
 SUFFIXES = (".bvh",)
 
@@ -443,24 +444,6 @@ def _numbers(body: bytes) -> tuple[np.ndarray, tuple[int, int, str] | None]:
         if not _NUMBER.fullmatch(word.decode("ascii", errors="replace")):
             return np.empty(0), (match.start(), match.end(), word.decode("utf-8", errors="replace"))
     return np.empty(0), (0, 0, "?")
-
-
-def values_per_line(body: bytes) -> tuple[np.ndarray, np.ndarray]:
-    """(values on each non-blank line, byte offset where that line starts), computed
-    with numpy over the bytes: no Python loop per row, and no array of the size of the
-    text wider than one byte per byte (the positions arrays are per value and per line)."""
-    data = np.frombuffer(body, dtype=np.uint8)
-    if data.size == 0:
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    space = (data == 32) | ((data >= 9) & (data <= 13))
-    starts = ~space
-    starts[1:] &= space[:-1]
-    newlines = np.flatnonzero(data == 10)
-    line_of_value = np.searchsorted(newlines, np.flatnonzero(starts))
-    counts = np.bincount(line_of_value, minlength=len(newlines) + 1)
-    nonblank = np.flatnonzero(counts)
-    line_starts = np.concatenate(([0], newlines + 1))[nonblank]
-    return counts[nonblank], line_starts
 
 
 # ----------------------------------------------------------------------------- names

@@ -41,7 +41,7 @@ def read_frame_table(source: SourceFile, start_char: int, token: str) -> tuple[n
         return np.empty((0, 0)), None
     counts = _values_per_line(body)
     columns = int(counts[0])
-    if not (counts == columns).all():
+    if not (counts == columns).all() or counts.sum() != flat.size:
         return np.empty((0, 0)), _locate_ragged_row(source, start_char + 2, body)
     if not np.isfinite(flat).all():
         return np.empty((0, 0)), _locate_bad_number(source, start_char + 2, body, finite=True)
@@ -49,19 +49,32 @@ def read_frame_table(source: SourceFile, start_char: int, token: str) -> tuple[n
 
 
 def _values_per_line(body: str) -> np.ndarray:
-    """How many values each non-blank line holds, computed on the bytes with numpy
-    (no Python loop per row): a value starts where a non-space follows a space."""
-    data = np.frombuffer(body.encode("ascii", errors="replace"), dtype=np.uint8)
-    space = (data == 32) | (data == 9) | (data == 13) | (data == 10) | (data == 12) | (data == 11)
+    """How many values each non-blank line holds (see :func:`values_per_line`)."""
+    return values_per_line(body.encode("ascii", errors="replace"))[0]
+
+
+def values_per_line(data: bytes) -> tuple[np.ndarray, np.ndarray]:
+    """(values on each non-blank line, byte offset where that line starts), with numpy
+    over the bytes and no Python loop per row: a value starts where a non-space follows
+    a space, and each value start is assigned to its line by a binary search among the
+    line ends. Memory: a few bytes per byte for the masks, and one int64 per *value*
+    and per *line* — not per byte, as a cumulative sum over the text would need."""
+    buffer = np.frombuffer(data, dtype=np.uint8)
+    if buffer.size == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    space = buffer <= 32  # the table holds printable ASCII; anything below is white space
     starts = ~space
     starts[1:] &= space[:-1]
     # A row ends at LF, CRLF or a CR alone (a CR followed by LF is one break).
-    breaks = data == 10
-    breaks[:-1] |= (data[:-1] == 13) & (data[1:] != 10)
-    breaks[-1:] |= data[-1:] == 13
-    line_id = np.cumsum(breaks)
-    counts = np.bincount(line_id[starts], minlength=int(line_id[-1]) + 1)
-    return counts[counts > 0]
+    breaks = buffer == 10
+    breaks[:-1] |= (buffer[:-1] == 13) & (buffer[1:] != 10)
+    breaks[-1:] |= buffer[-1:] == 13
+    newlines = np.flatnonzero(breaks)
+    line_of_value = np.searchsorted(newlines, np.flatnonzero(starts))
+    counts = np.bincount(line_of_value, minlength=len(newlines) + 1)
+    nonblank = np.flatnonzero(counts)
+    line_starts = np.concatenate(([0], newlines + 1))[nonblank]
+    return counts[nonblank], line_starts
 
 
 def _line_span(source: SourceFile, char: int, length: int) -> Span:
