@@ -15,6 +15,7 @@ import os
 import sys
 import threading
 import time
+from contextlib import contextmanager
 
 DELAY = 1.0  # seconds before the bar appears
 WIDTH = 24  # characters of the bar itself
@@ -35,6 +36,7 @@ class Progress:
         self._stop = threading.Event()
         self._lock = threading.Lock()
         self._thread: threading.Thread | None = None
+        self._hold = False
 
     @property
     def enabled(self) -> bool:
@@ -57,6 +59,20 @@ class Progress:
                 self.stream.flush()
                 self.shown = False
 
+    @contextmanager
+    def paused(self):
+        """Erase the bar and keep it off while the block prints something."""
+        with self._lock:
+            if self.shown:
+                self.stream.write("\r\x1b[2K")
+                self.stream.flush()
+                self.shown = False
+            self._hold = True
+        try:
+            yield
+        finally:
+            self._hold = False
+
     def step(self, stage: str = "") -> None:
         """One stage finished; ``stage`` names the next one."""
         self.done = min(self.stages, self.done + 1)
@@ -77,9 +93,10 @@ class Progress:
             with self._lock:
                 if self._stop.is_set():
                     return
-                self.stream.write("\r\x1b[2K" + self.line())
-                self.stream.flush()
-                self.shown = True
+                if not self._hold:
+                    self.stream.write("\r\x1b[2K" + self.line())
+                    self.stream.flush()
+                    self.shown = True
             if self._stop.wait(0.1):
                 return
 

@@ -152,3 +152,14 @@ def test_every_command_reads_bvh_and_points_into_it(tmp_path):
     for command in (["check"], ["lint"], ["info"], ["fk", "--times", "0"], ["compile", "-o", str(tmp_path / "x.x3d")]):
         result = _vhc(*command, str(good))
         assert result.returncode == 0, (command, result.stderr)
+
+
+def test_lint_on_a_folder_picks_up_bvh_beside_vh(tmp_path):
+    (tmp_path / "good.bvh").write_text(GOOD, encoding="utf-8")
+    (tmp_path / "bad.bvh").write_text(GOOD.replace("Frames: 3", "Frames: 5"), encoding="utf-8")
+    (tmp_path / "plain.vh").write_text("skeleton S { joint a root { } }\n", encoding="utf-8")
+    result = _vhc("lint", str(tmp_path), "--format", "concise")
+    output = result.stdout + result.stderr
+    assert result.returncode == 1 and "Traceback" not in output
+    assert "bad.bvh:17:9" in output and "VH606" in output
+    assert "3 file(s)" in output, output

@@ -313,14 +313,20 @@ def _dense_keys(motion, skeleton, poses, plans, dof_times, duration: float, fps:
             m = mids_of[j]
             mi = np.searchsorted(union, m)
             rm, pm = local[j][0][mi], local[j][1][mi]
-            u = 0.5
             error = np.zeros(len(m))
             if has_r:
+                # The browser's slerp halfway along the shorter arc is the normalised
+                # sum of the two keys' quaternions (the second's sign matched to the
+                # first); the angle to the IR's is 2·acos |⟨q_browser, q_IR⟩|.
                 qk = _quaternions(rk)
-                between = rot.quaternion_to_matrix(rot.slerp(qk[left], qk[left + 1], np.full(len(m), u)))
-                error += _rotation_error(between, rm) * lever[j]
+                q0, q1 = qk[left], qk[left + 1]
+                q1 = q1 * np.where(np.einsum("ij,ij->i", q0, q1) < 0.0, -1.0, 1.0)[:, None]
+                half = q0 + q1
+                half /= np.linalg.norm(half, axis=1)[:, None]
+                cos = np.abs(np.einsum("ij,ij->i", half, _quaternions(rm)))
+                error += 2.0 * np.arccos(np.minimum(cos, 1.0)) * lever[j]
             if has_t:
-                error += np.linalg.norm(pk[left] * (1 - u) + pk[left + 1] * u - pm, axis=-1)
+                error += np.linalg.norm(0.5 * (pk[left] + pk[left + 1]) - pm, axis=-1)
             bad = np.flatnonzero(error > tolerance)
             if not len(bad):
                 continue

@@ -249,8 +249,15 @@ def _lossy(skeleton, motion, children, sites_of) -> Diagnostic:
     limited = sum(1 for d in skeleton.dofs if np.isfinite(d.limits).any())
     if limited:
         lost.append(f"the limits of {limited} DOF(s)")
-    if skeleton.segments:
-        lost.append(f"{len(skeleton.segments)} segment(s) with their lengths and masses")
+    # A leaf's segment that carries its End Site is what the importer makes of one:
+    # the End Site keeps its end, so only the others (and any mass) are lost.
+    carriers = {sites_of[j][0].segment for j in sites_of if j not in children}
+    others = [s for s in skeleton.segments if s.name not in carriers]
+    if others:
+        lost.append(f"{len(others)} segment(s) with their lengths and directions")
+    massive = sum(1 for s in skeleton.segments if s.mass > 0)
+    if massive:
+        lost.append(f"the masses of {massive} segment(s)")
     dropped = sum(len(s) - (1 if j not in children else 0) for j, s in sites_of.items())
     if dropped:
         lost.append(f"{dropped} site(s) that are not a leaf's End Site")

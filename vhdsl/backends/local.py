@@ -39,6 +39,14 @@ def local_transforms(skeleton, q: np.ndarray, joints) -> dict[int, tuple[np.ndar
                 continue  # a DOF at 0 in every frame is the identity
             axis = np.asarray(skeleton.dof_axis[d])
             if skeleton.dof_kind[d] == "rotation":
+                k = _coordinate_axis(axis)
+                if k is not None:
+                    # About ±x, ±y or ±z (every BVH channel, every stdlib DOF): R·Rot
+                    # mixes two columns of R, a third of a general product's work.
+                    if r is None or r.ndim == 2:
+                        r = np.array(np.broadcast_to(np.eye(3) if r is None else r, (n, 3, 3)))
+                    _turn_columns(r, k, q[:, d] * np.sign(axis[k]))
+                    continue
                 turn = axis_angle_matrix(axis, q[:, d])
                 r = turn if r is None else (np.matmul(r, turn) if r.ndim == 2 else _compose(r, turn))
             else:
@@ -48,6 +56,25 @@ def local_transforms(skeleton, q: np.ndarray, joints) -> dict[int, tuple[np.ndar
             r = np.eye(3)
         out[j] = (np.broadcast_to(r, (n, 3, 3)), np.broadcast_to(t, (n, 3)))
     return out
+
+
+def _coordinate_axis(axis: np.ndarray) -> int | None:
+    """k when ``axis`` is ±e_k exactly, else None."""
+    nonzero = np.flatnonzero(axis)
+    if len(nonzero) == 1 and abs(axis[nonzero[0]]) == 1.0:
+        return int(nonzero[0])
+    return None
+
+
+def _turn_columns(r: np.ndarray, k: int, angle: np.ndarray) -> None:
+    """r ← r · Rot(e_k, angle) in place, for a stack r (N, 3, 3): with (a, b) the two
+    axes after k in cyclic order, Rot(e_k, θ) sends e_a to cos θ e_a + sin θ e_b, so the
+    new columns are a' = c·a + s·b and b' = c·b − s·a."""
+    a, b = (k + 1) % 3, (k + 2) % 3
+    c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
+    col_a, col_b = r[:, :, a].copy(), r[:, :, b]
+    r[:, :, a] = c * col_a + s * col_b
+    r[:, :, b] = c * col_b - s * col_a
 
 
 def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
