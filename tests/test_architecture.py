@@ -16,6 +16,7 @@ PACKAGE = ROOT / "vhdsl"
 ALLOWED = {
     "source": set(),
     "files": set(),
+    "discovery": {"source", "diagnostics"},
     "_version": set(),
     "anthropometry": set(),
     "hanim": set(),
@@ -25,7 +26,7 @@ ALLOWED = {
     "semantic": {"source", "diagnostics", "syntax"},
     "ir": {"source", "diagnostics", "semantic.model", "semantic.units"},
     "backends": {"source", "diagnostics", "ir", "files", "hanim"},
-    "rules": {"source", "diagnostics", "syntax", "semantic", "ir", "anthropometry"},
+    "rules": {"source", "diagnostics", "syntax", "semantic", "ir", "anthropometry", "discovery"},
     "format": {"source", "diagnostics", "syntax", "files"},
     "pictures": {"source", "diagnostics", "ir", "files", "backends.scene"},
     "viewer": {"source", "diagnostics", "ir", "files", "backends", "pictures"},

@@ -7,15 +7,38 @@ The public API is imported lazily (PEP 562) so that ``import vhdsl`` — and the
 * :func:`check` — path -> checked :class:`vhdsl.semantic.model.Program`;
 * :func:`load` — path -> :class:`vhdsl.ir.Model` (skeletons and motions lowered to
   the FK IR: forward kinematics, sampling, mass properties);
-* :class:`CompileError` — raised by both, carrying the diagnostics.
+* :class:`CompileError` — raised by both, carrying the diagnostics;
+  :class:`SourceNotFoundError`, its subclass for a missing file, is also a
+  :class:`FileNotFoundError`.
+
+The package is typed (PEP 561: ``py.typed``); the names below are visible to type
+checkers through the ``TYPE_CHECKING`` imports even though they load on first use.
 """
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Union
 
 from vhdsl._version import __version__
 
-__all__ = ["CompileError", "__version__", "check", "load", "parse"]
+if TYPE_CHECKING:
+    from vhdsl.diagnostics.model import CompileError, SourceNotFoundError
+    from vhdsl.ir.model import Model
+    from vhdsl.semantic.model import Program
+    from vhdsl.syntax.ast import Module
+
+__all__ = ["CompileError", "ParamValue", "SourceNotFoundError", "__version__", "check", "load", "parse"]
+
+#: A parameter override: a number in SI (``1.8`` for a height in metres), or a
+#: quantity with its unit as text (``"1.8 m"``, ``"180cm"``, ``"70 kg"``).
+ParamValue = Union[float, int, str]
+
+_LAZY = {"CompileError", "SourceNotFoundError"}
 
 
-def parse(text: str, path: str = "<input>"):
+def parse(text: str, path: str = "<input>") -> Module:
     """Parse ``text`` (the contents of ``path``) to an AST Module.
 
     Raises :class:`CompileError` with the syntax diagnostic if the text is not a .vh module.
@@ -31,41 +54,97 @@ def parse(text: str, path: str = "<input>"):
     return module
 
 
-def check(path, params: dict[str, float] | None = None):
+def check(path: str | os.PathLike[str], params: Mapping[str, ParamValue] | None = None) -> Program:
     """Load, resolve and check the file at ``path`` (and the modules it uses).
 
-    ``params`` overrides skeleton parameters, in SI (``{"height": 1.8}``). Returns the
-    checked Program; raises :class:`CompileError` when there are errors.
+    ``params`` overrides skeleton parameters: numbers in SI (``{"height": 1.8}``) or
+    quantities as text (``{"height": "180 cm"}``). Returns the checked Program; raises
+    :class:`CompileError` when there are errors, :class:`SourceNotFoundError` (also a
+    FileNotFoundError) when ``path`` does not exist.
     """
-    from vhdsl.diagnostics import CompileError
-    from vhdsl.semantic import analyze_file
-
-    program, diagnostics, sources = analyze_file(path, params)
-    if program is None:
-        raise CompileError(diagnostics, sources)
+    program, diagnostics, sources = _analyze(path, params)
     return program
 
 
-def load(path, params: dict[str, float] | None = None):
+def load(path: str | os.PathLike[str], params: Mapping[str, ParamValue] | None = None) -> Model:
     """Compile the file at ``path`` and return its :class:`vhdsl.ir.Model`.
 
-    ``params`` overrides skeleton parameters, in SI (``{"height": 1.8}``). Raises
-    :class:`CompileError` carrying the diagnostics when the file has errors; the
-    model's ``diagnostics`` keeps any warnings.
+    ``params`` as for :func:`check`. Raises :class:`CompileError` carrying the
+    diagnostics when the file has errors (:class:`SourceNotFoundError` when it does not
+    exist); the model's ``diagnostics`` keeps any warnings.
     """
-    from vhdsl.diagnostics import CompileError
     from vhdsl.ir.model import Model
+
+    program, diagnostics, sources = _analyze(path, params)
+    return Model(program, diagnostics, sources)
+
+
+def _analyze(path, params):
+    """(Program, diagnostics, sources), or the right exception."""
+    from pathlib import Path
+
+    from vhdsl.diagnostics.codes import cannot_read
+    from vhdsl.diagnostics.model import CompileError, SourceNotFoundError
     from vhdsl.semantic import analyze_file
 
-    program, diagnostics, sources = analyze_file(path, params)
+    shown = os.fspath(path)
+    if not Path(shown).is_file():
+        problem = cannot_read(shown, IsADirectoryError() if Path(shown).is_dir() else None)
+        if Path(shown).is_dir():
+            raise CompileError([problem])
+        raise SourceNotFoundError(shown, [problem])
+    program, diagnostics, sources = analyze_file(shown, _overrides(params))
     if program is None:
         raise CompileError(diagnostics, sources)
-    return Model(program, diagnostics, sources)
+    return program, diagnostics, sources
+
+
+def _overrides(params: Mapping[str, ParamValue] | None) -> dict | None:
+    """Numbers stay SI floats; text is parsed as a quantity (its unit kind then checked
+    against the parameter's by the skeleton). Anything else is a CompileError naming
+    the parameter."""
+    if params is None:
+        return None
+    from vhdsl.diagnostics import CompileError, diagnostic
+    from vhdsl.semantic.units import parse_quantity
+
+    out: dict = {}
+    for name, value in params.items():
+        problem = None
+        if isinstance(value, str):
+            try:
+                out[name] = parse_quantity(value)
+            except ValueError as error:
+                problem = str(error)
+        elif isinstance(value, (int, float)) and not isinstance(value, bool):
+            out[name] = float(value)
+        else:
+            problem = f"{type(value).__name__} is neither a number (SI) nor a quantity as text such as \"1.8 m\""
+        if problem is not None:
+            raise CompileError(
+                [
+                    diagnostic(
+                        "VH112",
+                        f"parameter `{name}`: {problem}",
+                        None,
+                        help=f'give a number in SI units or a quantity with its unit, e.g. params={{"{name}": "1.8 m"}}',
+                    )
+                ]
+            )
+    return out
 
 
 def __getattr__(name: str):
     if name == "CompileError":
-        from vhdsl.diagnostics import CompileError
+        from vhdsl.diagnostics.model import CompileError
 
         return CompileError
+    if name == "SourceNotFoundError":
+        from vhdsl.diagnostics.model import SourceNotFoundError
+
+        return SourceNotFoundError
     raise AttributeError(f"module 'vhdsl' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | _LAZY)

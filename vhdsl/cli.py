@@ -29,7 +29,12 @@ def print_diagnostics(diagnostics, sources, fmt: str, stream=None) -> None:
 
     stream = stream or sys.stderr
     if diagnostics or fmt == "json":
-        text = RENDERERS[fmt](list(diagnostics), sources)
+        if fmt == "text":
+            from vhdsl.diagnostics.render import render_text, wants_color
+
+            text = render_text(list(diagnostics), sources, color=wants_color(stream))
+        else:
+            text = RENDERERS[fmt](list(diagnostics), sources)
         stream.write(text if text.endswith("\n") or not text else text + "\n")
 
 
@@ -42,52 +47,66 @@ def exit_for(diagnostics) -> int:
 def parse_params(items: list[str] | None) -> dict:
     """``--param height=1.8m`` -> {"height": Value(1.8, LENGTH)}: SI with its kind, so
     the skeleton can refuse a value of the wrong kind (``height=80kg``)."""
-    import re
-
-    from vhdsl.semantic.units import NONE, RELATIVE_UNITS, UNITS, Value
+    from vhdsl.semantic.units import parse_quantity
 
     params: dict = {}
     for item in items or []:
         name, sep, value = item.partition("=")
         if not sep or not name.strip():
             raise UsageError(f"--param takes NAME=VALUE, e.g. height=1.8m, not `{item}`")
-        match = re.fullmatch(r"\s*([-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z%]*)\s*", value)
-        if not match:
-            raise UsageError(f"--param {name}: `{value}` is not a number with a unit, e.g. 1.8m or 70kg")
-        number, unit = float(match.group(1)), match.group(2)
-        if unit in RELATIVE_UNITS:
-            raise UsageError(f"--param {name}: `{unit}` is relative to a parameter; give an absolute unit")
-        if unit and unit not in UNITS:
-            raise UsageError(f"--param {name}: unknown unit `{unit}`")
-        factor, dim = UNITS[unit] if unit else (1.0, NONE)
-        params[name.strip()] = Value(number * factor, dim)
+        try:
+            params[name.strip()] = parse_quantity(value)
+        except ValueError as error:
+            raise UsageError(f"--param {name.strip()}: {error}") from None
     return params
 
 
 # ---------------------------------------------------------------------- shared by commands
 
 
-def analyze_path(path: str, params):
-    """Check one file: (Program | None, diagnostics, sources); a missing file is VH901."""
+STDIN = "-"
+
+
+def stdin_argument(parser) -> None:
+    """``--stdin-filename NAME``: the name a ``-`` input is shown, resolved and configured by."""
+    parser.add_argument(
+        "--stdin-filename",
+        metavar="NAME",
+        help="with `-` (standard input): the file name to report positions under and to resolve `use \"...\"` and the configuration from",
+    )
+
+
+def read_stdin(args) -> tuple[str, str]:
+    """(the name standard input goes by, its text), read once."""
+    return (getattr(args, "stdin_filename", None) or "<stdin>"), sys.stdin.read()
+
+
+def analyze_path(path: str, params, stdin: tuple[str, str] | None = None):
+    """Check one file: (Program | None, diagnostics, sources); a missing file is VH901.
+    ``-`` is standard input, given as ``stdin`` = (name, text)."""
     from pathlib import Path
 
-    from vhdsl.diagnostics import diagnostic
+    from vhdsl.diagnostics.codes import cannot_read
     from vhdsl.semantic import analyze_file
 
+    if path == STDIN:
+        from vhdsl.semantic import analyze_text
+
+        name, text = stdin if stdin is not None else ("<stdin>", "")
+        return analyze_text(text, name, params)
     if not Path(path).is_file():
-        why = "is a folder" if Path(path).is_dir() else "does not exist"
-        return None, [diagnostic("VH901", f"cannot read `{path}`: it {why}", None)], {}
+        return None, [cannot_read(path, IsADirectoryError() if Path(path).is_dir() else None)], {}
     return analyze_file(path, params)
 
 
-def load_model(path: str, params, fmt: str = "text"):
+def load_model(path: str, params, fmt: str = "text", stdin: tuple[str, str] | None = None):
     """Check one file and lower it for the IR: ``(Model, EXIT_OK)``, or ``(None, exit
     status)`` when it could not be read or has errors.
 
     The diagnostics are printed in ``fmt`` on stderr either way, warnings included,
     so a command that goes on to use the model has already reported them.
     """
-    program, diagnostics, sources = analyze_path(path, params)
+    program, diagnostics, sources = analyze_path(path, params, stdin)
     status = exit_for(diagnostics)
     if program is None or status != EXIT_OK:
         print_diagnostics(diagnostics, sources, fmt)
@@ -104,12 +123,13 @@ def read_source(path: str):
     from pathlib import Path
 
     from vhdsl.diagnostics import diagnostic
+    from vhdsl.diagnostics.codes import cannot_read
     from vhdsl.source import SourceFile, Span
 
     try:
         data = Path(path).read_bytes()
     except OSError as error:
-        return None, diagnostic("VH901", f"cannot read `{path}`: {error.strerror or error}", None)
+        return None, cannot_read(path, error)
     try:
         return SourceFile(path, data.decode("utf-8"), data), None
     except UnicodeDecodeError as error:

@@ -101,7 +101,24 @@ def test_sarif_content():
     assert location["artifactLocation"] == {"uri": "examples/walker.vh", "uriBaseId": "%SRCROOT%"}
     assert location["region"] == {"startLine": 3, "startColumn": 16, "endLine": 3, "endColumn": 33}
     assert run["results"][1]["relatedLocations"][0]["message"]["text"] == "in this joint"
-    assert "locations" not in run["results"][2]
+    assert len(run["results"]) == 2  # the span-less VH901 is a tool notification, not a result
+    for rule in rules:
+        assert rule["helpUri"].endswith(f"/rules.md#{rule['id'].lower()}") and rule["helpUri"].startswith("https://")
+    assert run["tool"]["driver"]["informationUri"].startswith("https://")
+
+
+def test_sarif_tool_errors_are_notifications_of_a_failed_invocation():
+    """GitHub code scanning rejects results without a location (GH1015/GH1017/GH2012):
+    a file that could not be read is reported as the invocation's notification."""
+    run = json.loads(render("sarif"))["runs"][0]
+    assert all(r.get("locations") for r in run["results"])
+    (invocation,) = run["invocations"]
+    assert invocation["executionSuccessful"] is False
+    (note,) = invocation["toolExecutionNotifications"]
+    assert note["level"] == "error" and note["message"]["text"].startswith("cannot read `missing.vh`")
+    assert run["tool"]["driver"]["rules"][note["associatedRule"]["index"]]["id"] == "VH901"
+    clean = json.loads(RENDERERS["sarif"](DIAGNOSTICS[:2], SOURCES))["runs"][0]
+    assert clean["invocations"] == [{"executionSuccessful": True, "toolExecutionNotifications": []}]
 
 
 def test_sarif_with_no_diagnostics_is_a_valid_empty_run():

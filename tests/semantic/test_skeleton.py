@@ -182,7 +182,7 @@ def test_param_of_the_wrong_kind_is_refused():
     program, diagnostics, _ = check_text(ARM, params={"height": Value(80.0, MASS)})
     assert program is None
     assert [(d.code, d.span) for d in diagnostics] == [("VH111", None)]
-    assert "--param height" in diagnostics[0].message
+    assert "parameter `height`" in diagnostics[0].message
 
 
 def test_unit_on_a_plain_vector_is_refused():

@@ -5,4 +5,4 @@ Each module defines ``register(subparsers)``, which adds its parser and sets
 building the command line stays cheap. :data:`COMMANDS` lists them in help order.
 """
 
-COMMANDS = ["check", "lint", "parse", "compile", "fk", "info", "fmt", "lsp", "plot", "render", "view"]
+COMMANDS = ["check", "lint", "parse", "compile", "fk", "info", "fmt", "lsp", "plot", "render", "view", "rule", "completion"]

@@ -1,27 +1,36 @@
-"""`vhc check FILE...`: parse and check; print diagnostics."""
+"""`vhc check PATH...`: parse and check; print diagnostics.
+
+A folder means every ``*.vh`` below it (as for `vhc lint`); ``-`` is standard input,
+named by ``--stdin-filename``.
+"""
 
 from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_OK, analyze_path, exit_for, parse_params, print_diagnostics
+from vhdsl.cli import EXIT_FAILURE, EXIT_OK, STDIN, analyze_path, exit_for, parse_params, print_diagnostics, read_stdin, stdin_argument
 
 
 def register(sub) -> None:
     check = sub.add_parser("check", help="parse and check files; print diagnostics", description="Parse and check .vh files.")
-    check.add_argument("files", nargs="+", metavar="FILE")
+    check.add_argument("files", nargs="+", metavar="PATH", help="a .vh file, a folder (every *.vh below it) or - for standard input")
     check.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
     check.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
     check.add_argument("-q", "--quiet", action="store_true", help="print nothing when there are no problems")
+    stdin_argument(check)
     check.set_defaults(handler=run)
 
 
 def run(args) -> int:
+    from vhdsl.discovery import collect_files
+
     params = parse_params(args.param)
-    status = EXIT_OK
-    all_diagnostics, all_sources = [], {}
-    for path in args.files:
-        _, diagnostics, sources = analyze_path(path, params)
+    files, problems = collect_files(args.files)
+    stdin = read_stdin(args) if STDIN in files else None
+    status = EXIT_FAILURE if problems else EXIT_OK
+    all_diagnostics, all_sources = list(problems), {}
+    for path in files:
+        _, diagnostics, sources = analyze_path(path, params, stdin)
         all_diagnostics.extend(diagnostics)
         all_sources.update(sources)
         status = max(status, exit_for(diagnostics))
@@ -31,7 +40,7 @@ def run(args) -> int:
     if args.format == "text":
         errors = sum(1 for d in shown if d.is_error)
         warnings = len(shown) - errors
-        n = len(args.files)
+        n = len(files) + len(problems)
         if errors or warnings:
             sys.stderr.write(f"vhc: {errors} error(s), {warnings} warning(s) in {n} file(s)\n")
         elif not args.quiet:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, UsageError, load_model, parse_params, print_diagnostics
+from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, load_model, parse_params, print_diagnostics, read_stdin, stdin_argument
 
 
 def register(sub) -> None:
@@ -16,8 +16,8 @@ def register(sub) -> None:
             "written atomically: on any error nothing is written and an existing OUT is left as it was."
         ),
     )
-    p.add_argument("file", metavar="FILE")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file; its extension picks the target unless --target is given")
+    p.add_argument("file", metavar="FILE", help="a .vh file, - for standard input, or a folder (every *.vh below it, to -o OUTDIR)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file (- for standard output; a folder when FILE is one); its extension picks the target unless --target is given")
     p.add_argument("--target", choices=["vrml97", "x3d", "x3dv", "gltf", "glb", "mjcf"], help="vrml97 (.wrl), x3d (.x3d, XML), x3dv (.x3dv, classic encoding), gltf (.gltf, JSON), glb (.glb, binary glTF) or mjcf (MuJoCo XML; give it for a .xml)")
     which = p.add_mutually_exclusive_group()
     which.add_argument("--motion", metavar="NAME", help="the motion to write (default: the file's first motion)")
@@ -34,22 +34,62 @@ def register(sub) -> None:
     p.add_argument("--bone", choices=["seed", "box", "none"], default="seed", help="segment shape: the seed paper's template bone (default), a box, or none")
     p.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
     p.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
+    stdin_argument(p)
     p.set_defaults(handler=run)
 
 
 def run(args) -> int:
+    from pathlib import Path
+
+    from vhdsl.backends.targets import EXTENSIONS, target_for
+
     params = parse_params(args.param)
     if args.fps is not None and not (args.fps > 0 and args.fps < float("inf")):
         raise UsageError(f"--fps must be a positive number, not {args.fps:g}")
-    from vhdsl.backends.targets import SelectionError, emit_model, target_for
-
-    target = args.target or target_for(args.output)
-    if target is None:
-        raise UsageError(f"cannot tell the target from `{args.output}`: name it .wrl, .x3d, .x3dv, .gltf or .glb, or give --target (mjcf for MuJoCo)")
+    folder = args.file != STDIN and Path(args.file).is_dir()
+    if folder:
+        # Like `vhc lint FOLDER`: every *.vh below it, each to OUT/<its path><suffix>.
+        if args.output == STDIN:
+            raise UsageError("a folder compiles to a folder: give -o OUTDIR, not -o -")
+        target = args.target
+        if target is None:
+            raise UsageError(f"compiling the folder `{args.file}`: give --target for the files written to `{args.output}`")
+    else:
+        target = args.target or (None if args.output == STDIN else target_for(args.output))
+        if target is None:
+            if args.output == STDIN:
+                raise UsageError("-o - writes to standard output: give --target")
+            raise UsageError(f"cannot tell the target from `{args.output}`: name it .wrl, .x3d, .x3dv, .gltf or .glb, or give --target (mjcf for MuJoCo)")
     if args.x3d_version and target not in ("x3d", "x3dv"):
         raise UsageError("--x3d-version applies to the x3d and x3dv targets only")
+    if args.file == STDIN:
+        return _compile_one(args, STDIN, args.output, target, params, read_stdin(args))
+    if not folder:
+        return _compile_one(args, args.file, args.output, target, params)
 
-    model, status = load_model(args.file, params, args.format)
+    from vhdsl.discovery import walk
+
+    suffix = {v: k for k, v in EXTENSIONS.items()}.get(target, ".xml")
+    root, out = Path(args.file), Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"`{args.output}` is a file: compiling a folder needs an output folder")
+    status = EXIT_OK
+    files = walk(root)
+    for file in files:
+        destination = out / file.relative_to(root).with_suffix(suffix)
+        status = max(status, _compile_one(args, str(file), str(destination), target, params))
+    if args.format == "text":
+        sys.stderr.write(f"vhc: compiled {len(files)} file(s) from {args.file} to {args.output}\n")
+    return status
+
+
+def _compile_one(args, path: str, output: str, target: str, params, stdin=None) -> int:
+    """Compile one file (``-``: ``stdin``) to ``output`` (``-``: standard output)."""
+    from pathlib import Path
+
+    from vhdsl.backends.targets import SelectionError, emit_model
+
+    model, status = load_model(path, params, args.format, stdin)
     if model is None:
         return status or EXIT_ERRORS
 
@@ -70,6 +110,9 @@ def run(args) -> int:
             animation=args.animation,
         )
     except SelectionError as error:
+        if Path(args.file).is_dir():  # one file of a folder: report it, go on with the rest
+            sys.stderr.write(f"vhc: {path}: {error}\n")
+            return EXIT_ERRORS
         raise UsageError(str(error)) from None
     except CompileError as error:
         print_diagnostics(error.diagnostics, {**model.sources, **(error.sources or {})}, args.format)
@@ -77,13 +120,21 @@ def run(args) -> int:
 
     if warnings:
         print_diagnostics(warnings, model.sources, args.format)
+    data = text if isinstance(text, bytes) else text.encode("utf-8")
+    if output == STDIN:
+        sys.stdout.flush()
+        sys.stdout.buffer.write(data)
+        sys.stdout.buffer.flush()
+        return EXIT_OK
+
     from vhdsl.files import write_atomic
 
     try:
-        write_atomic(args.output, text if isinstance(text, bytes) else text.encode("utf-8"))
+        Path(output).parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(output, data)
     except OSError as error:
-        print_diagnostics([diagnostic("VH901", f"cannot write `{args.output}`: {error.strerror or error}", None)], {}, args.format)
+        print_diagnostics([diagnostic("VH901", f"cannot write `{output}`: {error.strerror or error}", None)], {}, args.format)
         return EXIT_FAILURE
-    if args.format == "text":
-        sys.stderr.write(f"vhc: wrote {args.output} ({target})\n")
+    if args.format == "text" and not Path(args.file).is_dir():
+        sys.stderr.write(f"vhc: wrote {output} ({target})\n")
     return EXIT_OK

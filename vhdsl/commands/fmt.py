@@ -101,16 +101,15 @@ def run(args) -> int:
 
 
 def expand(paths: list[str]) -> list[str]:
-    """Files as given, and for each folder its ``*.vh`` files in sorted order."""
+    """Files as given, and for each folder its ``*.vh`` files in sorted order (the walk
+    every command shares, :func:`vhdsl.discovery.walk`)."""
+    from vhdsl.discovery import walk
+
     out: list[str] = []
     for path in paths:
         folder = Path(path)
         if path != "-" and folder.is_dir():
-            found = [
-                p for p in folder.rglob("*.vh")
-                if p.is_file() and not any(part.startswith(".") for part in p.relative_to(folder).parts)
-            ]
-            out.extend(str(p) for p in sorted(found))
+            out.extend(str(p) for p in walk(folder))
         else:
             out.append(path)
     return out

@@ -15,7 +15,7 @@ from __future__ import annotations
 import os
 import sys
 
-from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, UsageError
+from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, read_stdin, stdin_argument
 
 FORMATS = ["auto", "text", "concise", "json", "github", "sarif"]
 #: Below this many files one process is faster than starting workers.
@@ -30,7 +30,7 @@ def register(sub) -> None:
         epilog="Exit status: 0 clean, 1 findings that fail (errors; warnings too with --strict), "
         "2 usage, configuration, I/O or internal error. Rules: docs/rules.md; configuration: docs/lint.md.",
     )
-    lint.add_argument("paths", nargs="+", metavar="PATH", help="a .vh file or a folder")
+    lint.add_argument("paths", nargs="+", metavar="PATH", help="a .vh file, a folder, or - for standard input")
     lint.add_argument("--format", choices=FORMATS, default="auto", help="output format (default: auto = github under GitHub Actions, else text)")
     lint.add_argument("--select", action="append", metavar="CODE", help="report only these codes, prefixes (VH2), names or groups; repeat or separate with commas")
     lint.add_argument("--ignore", action="append", metavar="CODE", help="do not report these codes, prefixes, names or groups")
@@ -41,6 +41,9 @@ def register(sub) -> None:
     lint.add_argument("-o", "--output", metavar="FILE", help="write the diagnostics to FILE instead of stdout")
     lint.add_argument("--no-progress", action="store_true", help="never draw the progress bar")
     lint.add_argument("-q", "--quiet", action="store_true", help="print no summary line")
+    lint.add_argument("--exit-zero", action="store_true", help="exit 0 even when findings fail (usage and I/O errors still exit 2)")
+    lint.add_argument("--statistics", action="store_true", help="print how many findings each code has, instead of the findings")
+    stdin_argument(lint)
     lint.set_defaults(handler=run)
 
 
@@ -87,14 +90,22 @@ def run(args) -> int:
         files, _ = collect_files(args.paths)
         jobs = (os.cpu_count() or 1) if len(files) >= PARALLEL_FROM else 1
     progress = ProgressBar() if not args.no_progress and ProgressBar.wanted() else None
+    stdin = read_stdin(args) if STDIN in args.paths else None
     try:
-        result = lint_paths(args.paths, config, jobs=jobs, progress=progress)
+        result = lint_paths(args.paths, config, jobs=jobs, progress=progress, stdin=stdin)
     finally:
         if progress is not None:
             progress.close()
 
     diagnostics = result.diagnostics
-    text = RENDERERS[fmt](diagnostics, result.sources) if (diagnostics or fmt in ("json", "sarif")) else ""
+    if args.statistics:
+        text = statistics(diagnostics, fmt)
+    elif fmt == "text" and diagnostics:
+        from vhdsl.diagnostics.render import render_text, wants_color
+
+        text = render_text(diagnostics, result.sources, color=not args.output and wants_color(sys.stdout))
+    else:
+        text = RENDERERS[fmt](diagnostics, result.sources) if (diagnostics or fmt in ("json", "sarif")) else ""
     if args.output:
         try:
             Path(args.output).write_text(text, encoding="utf-8")
@@ -114,6 +125,25 @@ def run(args) -> int:
             sys.stderr.write(f"vhc: {n} file(s) linted, no problems\n")
     if any(d.code in ("VH901", "VH902") and d.span is None for d in diagnostics):
         return EXIT_FAILURE
-    if errors or (config.strict and warnings):
+    if (errors or (config.strict and warnings)) and not args.exit_zero:
         return EXIT_ERRORS
     return EXIT_OK
+
+
+def statistics(diagnostics, fmt: str) -> str:
+    """ruff's ``--statistics``: one row per code, most frequent first —
+    ``count  code  name  [severity]`` as text, or a JSON list for ``--format json``."""
+    from collections import Counter
+
+    from vhdsl.diagnostics.codes import CODES
+
+    counts = Counter(d.code for d in diagnostics)
+    severity = {d.code: d.severity.value for d in diagnostics}
+    rows = sorted(counts.items(), key=lambda item: (-item[1], item[0]))
+    if fmt == "json":
+        import json
+
+        entries = [{"code": c, "name": CODES[c].name if c in CODES else c, "severity": severity[c], "count": n} for c, n in rows]
+        return json.dumps(entries, indent=2) + "\n"
+    width = max((len(str(n)) for _, n in rows), default=1)
+    return "".join(f"{str(n).rjust(width)}  {c}  {CODES[c].name if c in CODES else c}  [{severity[c]}]\n" for c, n in rows)

@@ -122,3 +122,19 @@ def diagnostic(
     """Build a diagnostic with the code's default severity (unless overridden)."""
     row = CODES[code]
     return Diagnostic(code, severity or row.severity, message, span, label, tuple(labels), help)
+
+
+def cannot_read(path: str, error: OSError | None = None, span: Span | None = None) -> Diagnostic:
+    """VH901 for a file that cannot be read, in the one wording every command uses:
+    ``cannot read `PATH`: it does not exist`` (or the system's reason) and a help line."""
+    import errno as errnos
+
+    if error is None or isinstance(error, FileNotFoundError) or error.errno == errnos.ENOENT:
+        why, help = "it does not exist", "check the path; a relative path is read from the current folder"
+    elif isinstance(error, IsADirectoryError):
+        why, help = "it is a folder", "give a .vh file, or a folder to `vhc lint`"
+    elif isinstance(error, PermissionError):
+        why, help = "permission denied", "make the file readable by the user running vhc"
+    else:
+        why, help = (error.strerror or str(error)).lower(), "check that the path names a readable .vh file"
+    return diagnostic("VH901", f"cannot read `{path}`: {why}", span, help=help)

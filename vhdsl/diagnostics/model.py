@@ -8,10 +8,15 @@ optional help line. Renderers in this package turn a list of them into text, JSO
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from enum import Enum
+from typing import TYPE_CHECKING
 
 from vhdsl.source import Span
+
+if TYPE_CHECKING:
+    from vhdsl.source import SourceFile
 
 
 class Severity(str, Enum):
@@ -83,8 +88,31 @@ class CompileError(Exception):
     path to its :class:`~vhdsl.source.SourceFile` so the caller can render them.
     """
 
-    def __init__(self, diagnostics, sources=None):
+    diagnostics: list[Diagnostic]
+    sources: dict[str, SourceFile]
+
+    def __init__(self, diagnostics: Iterable[Diagnostic], sources: Mapping[str, SourceFile] | None = None) -> None:
         self.diagnostics = list(diagnostics)
         self.sources = dict(sources or {})
         first = next((d for d in self.diagnostics if d.is_error), None)
         super().__init__(f"{first.code}: {first.message}" if first else "compile failed")
+
+
+class SourceNotFoundError(CompileError, FileNotFoundError):
+    """The file given to the Python API does not exist (or is a folder).
+
+    Both a :class:`CompileError` (``diagnostics`` holds the VH901 that ``vhc`` prints)
+    and a :class:`FileNotFoundError` (``errno`` ENOENT, ``filename`` the path), so
+    ``except FileNotFoundError`` works as it does for ``open()``.
+    """
+
+    def __init__(self, path: str, diagnostics: Iterable[Diagnostic], sources: Mapping[str, SourceFile] | None = None) -> None:
+        import errno
+
+        CompileError.__init__(self, diagnostics, sources)
+        self.errno = errno.ENOENT
+        self.strerror = str(self.args[0]) if self.args else "no such file"
+        self.filename = path
+
+    def __str__(self) -> str:
+        return self.strerror

@@ -8,10 +8,38 @@ here and nowhere earlier.
 from __future__ import annotations
 
 import json
+import os
 import unicodedata
 
 from vhdsl.diagnostics.model import Diagnostic
 from vhdsl.source import SourceFile, Span
+
+
+def wants_color(stream) -> bool:
+    """Colour for ``stream``: never when ``NO_COLOR`` is set (no-color.org), always when
+    ``FORCE_COLOR`` is set (and not ``0``), else only on a terminal that is not ``dumb``."""
+    if os.environ.get("NO_COLOR"):
+        return False
+    force = os.environ.get("FORCE_COLOR")
+    if force is not None and force not in ("", "0"):
+        return True
+    if os.environ.get("TERM") == "dumb":
+        return False
+    return bool(getattr(stream, "isatty", lambda: False)())
+
+
+class _Paint:
+    """ANSI SGR codes by role, or nothing at all (the same text either way)."""
+
+    ROLES = {"error": "1;31", "warning": "1;33", "note": "1;36", "bold": "1", "gutter": "1;34", "help": "1;36"}
+
+    def __init__(self, on: bool):
+        self.on = on
+
+    def __call__(self, role: str, text: str) -> str:
+        if not self.on or not text:
+            return text
+        return f"\x1b[{self.ROLES[role]}m{text}\x1b[0m"
 
 
 def _position(span: Span | None, sources: dict[str, SourceFile]):
@@ -40,38 +68,43 @@ def _underline(source: SourceFile, span: Span, char: str) -> tuple[int, str, str
     return line, text, pad + char * max(1, _width(inside))
 
 
-def render_text(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> str:
-    """rustc-style: header, ``--> file:line:col``, the line, the span underlined, help."""
+def render_text(diagnostics: list[Diagnostic], sources: dict[str, SourceFile], *, color: bool = False) -> str:
+    """rustc-style: header, ``--> file:line:col``, the line, the span underlined, help.
+    ``color`` adds ANSI colours (severity, gutter, markers) and changes nothing else."""
     out: list[str] = []
+    paint = _Paint(color)
     for d in diagnostics:
-        out.append(f"{d.severity.value}[{d.code}]: {d.message}")
+        level = d.severity.value
+        out.append(f"{paint(level, f'{level}[{d.code}]')}{paint('bold', ': ' + d.message)}")
         source = sources.get(d.span.path) if d.span else None
         if d.span is None or source is None:
             if d.span is not None:
-                out.append(f"  --> {d.span.path}")
+                out.append(f"  {paint('gutter', '-->')} {d.span.path}")
             if d.help:
-                out.append(f"  = help: {d.help}")
+                out.append(f"  {paint('gutter', '=')} {paint('help', 'help')}: {d.help}")
             out.append("")
             continue
         rows = [(d.span, "^", d.label)] + [(l.span, "-", l.message) for l in d.labels if l.span.path == d.span.path]
         lines = [source.location(s.start)[0] for s, _, _ in rows]
         gutter = " " * len(str(max(lines)))
         line, col = source.location(d.span.start)
-        out.append(f"{gutter}--> {d.span.path}:{line}:{col}")
-        out.append(f"{gutter} |")
+        bar = paint("gutter", "|")
+        out.append(f"{gutter}{paint('gutter', '-->')} {d.span.path}:{line}:{col}")
+        out.append(f"{gutter} {bar}")
         printed_line = None
         for s, char, message in sorted(rows, key=lambda r: (source.location(r[0].start)[0], r[1] != "^", r[0].start)):
             n, text, marker = _underline(source, s, char)
             if n != printed_line:  # several labels on one line share its source text
-                out.append(f"{str(n).rjust(len(gutter))} | {text}")
+                out.append(f"{paint('gutter', str(n).rjust(len(gutter)) + ' |')} {text}")
                 printed_line = n
-            out.append(f"{gutter} | {marker}{' ' + message if message else ''}")
+            role = level if char == "^" else "gutter"
+            out.append(f"{gutter} {bar} {paint(role, marker + (' ' + message if message else ''))}")
         for l in d.labels:
             if l.span.path != d.span.path and l.span.path in sources:
                 n, c = sources[l.span.path].location(l.span.start)
-                out.append(f"{gutter} = note: {l.message} at {l.span.path}:{n}:{c}")
+                out.append(f"{gutter} {paint('gutter', '=')} {paint('note', 'note')}: {l.message} at {l.span.path}:{n}:{c}")
         if d.help:
-            out.append(f"{gutter} = help: {d.help}")
+            out.append(f"{gutter} {paint('gutter', '=')} {paint('help', 'help')}: {d.help}")
         out.append("")
     return "\n".join(out)
 

@@ -8,6 +8,12 @@ carries secondary labels as ``relatedLocations``. Relative paths become relative
 against ``%SRCROOT%`` (what GitHub code scanning resolves against the repository);
 absolute paths become ``file://`` URIs. The output validates against the SARIF 2.1.0
 JSON schema (tests/diagnostics/sarif/).
+
+A diagnostic without a position — a file that could not be read, an internal error,
+a parameter no skeleton declares — is not a result (GitHub code scanning rejects
+results without a location): it becomes a ``toolExecutionNotification`` of the run's
+one invocation, whose ``executionSuccessful`` is false when any of them is an error.
+The driver's ``informationUri`` and each rule's ``helpUri`` point into the docs.
 """
 
 from __future__ import annotations
@@ -40,11 +46,18 @@ def physical_location(span: Span, sources: dict[str, SourceFile]) -> dict:
     return location
 
 
+def help_uri(code: str) -> str:
+    """The absolute URL of ``code``'s entry in docs/rules.md."""
+    from vhdsl._version import DOCS_URL
+
+    return f"{DOCS_URL}/rules.md#{code.lower()}"
+
+
 def rule_descriptor(code: str) -> dict:
     from vhdsl.diagnostics.codes import CODES, documentation
 
     row = CODES.get(code)
-    descriptor: dict = {"id": code}
+    descriptor: dict = {"id": code, "helpUri": help_uri(code)}
     if row is None:
         return descriptor
     descriptor["name"] = row.name
@@ -58,23 +71,32 @@ def rule_descriptor(code: str) -> dict:
 
 
 def render(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> str:
-    from vhdsl._version import __version__
+    from vhdsl._version import DOCS_URL, __version__
 
     codes = sorted({d.code for d in diagnostics})
     index = {code: i for i, code in enumerate(codes)}
     results = []
+    notifications = []
     for d in diagnostics:
         text = d.message + (f"\nhelp: {d.help}" if d.help else "")
+        if d.span is None:
+            notifications.append(
+                {
+                    "level": LEVELS[d.severity],
+                    "message": {"text": text},
+                    "associatedRule": {"id": d.code, "index": index[d.code]},
+                }
+            )
+            continue
         result: dict = {
             "ruleId": d.code,
             "ruleIndex": index[d.code],
             "level": LEVELS[d.severity],
             "message": {"text": text},
         }
-        if d.span is not None:
-            result["locations"] = [{"physicalLocation": physical_location(d.span, sources)}]
-            if d.label:
-                result["locations"][0]["message"] = {"text": d.label}
+        result["locations"] = [{"physicalLocation": physical_location(d.span, sources)}]
+        if d.label:
+            result["locations"][0]["message"] = {"text": d.label}
         related = []
         for i, label in enumerate(d.labels, 1):
             related.append({"id": i, "physicalLocation": physical_location(label.span, sources), "message": {"text": label.message}})
@@ -90,9 +112,16 @@ def render(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> str
                     "driver": {
                         "name": "vhc",
                         "version": __version__,
+                        "informationUri": f"{DOCS_URL}/index.md",
                         "rules": [rule_descriptor(code) for code in codes],
                     }
                 },
+                "invocations": [
+                    {
+                        "executionSuccessful": not any(n["level"] == "error" for n in notifications),
+                        "toolExecutionNotifications": notifications,
+                    }
+                ],
                 "columnKind": "unicodeCodePoints",
                 "results": results,
             }

@@ -44,6 +44,7 @@ from vhdsl.source import Span
 
 if TYPE_CHECKING:  # the semantic model is read, never imported at run time: importing
     # vhdsl.semantic would load the parser, which the IR must not depend on
+    from vhdsl.ir.kinematics import ForwardResult
     from vhdsl.semantic import model as sem
 
 VELOCITY_STEP = 1e-6  # s; central differences of a C² curve: error ~ h² · q''' ≈ 1e-12
@@ -107,7 +108,7 @@ class MotionSample:
     dof_names: list[str]
     velocities: np.ndarray | None = None
 
-    def forward(self, skeleton: SkeletonIR):
+    def forward(self, skeleton: SkeletonIR) -> ForwardResult:
         """Forward kinematics of these poses (with velocities when sampled)."""
         return skeleton.forward(self.values, self.velocities)
 

@@ -30,6 +30,9 @@ from vhdsl.source import Span
 
 if TYPE_CHECKING:  # the semantic model is read, never imported at run time: importing
     # vhdsl.semantic would load the parser, which the IR must not depend on
+    from numpy.typing import ArrayLike
+
+    from vhdsl.ir.kinematics import ForwardResult, KinematicPlan
     from vhdsl.semantic import model as sem
 
 
@@ -246,12 +249,14 @@ class SkeletonIR:
 
     # ------------------------------------------------------------------ kinematics
     @cached_property
-    def _plan(self):
+    def _plan(self) -> KinematicPlan:
         from vhdsl.ir.kinematics import KinematicPlan
 
         return KinematicPlan(self)
 
-    def forward(self, q=None, qdot=None, *, chunk: int | None = None, rotations: bool = True):
+    def forward(
+        self, q: ArrayLike | None = None, qdot: ArrayLike | None = None, *, chunk: int | None = None, rotations: bool = True
+    ) -> ForwardResult:
         """Forward kinematics for poses ``q`` (N, D) (or (D,) for one pose; None is
         the rest pose). With ``qdot`` (same shape) the velocities are computed in the
         same pass. ``rotations=False`` stores positions (and velocities) only — 9 fewer
@@ -259,7 +264,7 @@ class SkeletonIR:
         are asked for. Returns a :class:`~vhdsl.ir.kinematics.ForwardResult`."""
         return self._plan.forward(q, qdot, chunk=chunk, rotations=rotations)
 
-    def rest_pose(self):
+    def rest_pose(self) -> ForwardResult:
         """Forward kinematics of q = 0 (one frame)."""
         return self.forward(np.zeros(len(self.dofs)))
 

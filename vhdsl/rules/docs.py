@@ -61,20 +61,33 @@ def render() -> str:
             continue
         out.append(f"## {GROUP_TITLES[group]}\n\n")
         for row in by_group[group]:
-            rule = REGISTRY.get(row.code)
-            sections = parse_sections(documentation(row.code))
             out.append(f"### {row.code}\n\n")
-            out.append(f"`{row.name}` · default severity **{row.severity.value}**")
-            if rule is not None and rule.tolerance is not None:
-                out.append(f" · tolerance {rule.tolerance:g} ({rule.tolerance_unit})")
-            by = "lint rule" if rule is not None else {"formats": "reported by `vhc compile` or `vhc import`"}.get(group, "reported by the check")
-            out.append(f" · {by}\n\n")
-            out.append(f"{(sections['summary'] or row.summary).strip()}\n\n")
-            for section in SECTIONS:
-                body = sections[section].strip()
-                if body:
-                    out.append(f"**{section}.**\n\n{body}\n\n")
+            out.append(entry(row.code))
     return "".join(out).rstrip() + "\n"
+
+
+def entry(code: str) -> str:
+    """One code's documentation in Markdown — its line of facts (name, severity,
+    tolerance, where it is reported), the summary, What it does / Why / Example / Fix:
+    the body of its section in docs/rules.md and what `vhc rule CODE` prints."""
+    from vhdsl.diagnostics.codes import CODES, documentation
+
+    all_rules()
+    row = CODES[code]
+    rule = REGISTRY.get(code)
+    sections = parse_sections(documentation(code))
+    out = [f"`{row.name}` · default severity **{row.severity.value}**"]
+    if rule is not None and rule.tolerance is not None:
+        out.append(f" · tolerance {rule.tolerance:g} ({rule.tolerance_unit})")
+    group = GROUPS[code[2]]
+    by = "lint rule" if rule is not None else {"formats": "reported by `vhc compile` or `vhc import`"}.get(group, "reported by the check")
+    out.append(f" · {by}\n\n")
+    out.append(f"{(sections['summary'] or row.summary).strip()}\n\n")
+    for section in SECTIONS:
+        body = sections[section].strip()
+        if body:
+            out.append(f"**{section}.**\n\n{body}\n\n")
+    return "".join(out)
 
 
 def main() -> int:

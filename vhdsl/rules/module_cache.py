@@ -48,9 +48,15 @@ class CachingLoader(semantic_loader.Loader):
         return loaded
 
 
-def analyze(path: str):
+def analyze(path: str, text: str | None = None):
     """:func:`vhdsl.semantic.analyze_file` with cached leaf modules: (Program | None,
-    diagnostics, sources)."""
+    diagnostics, sources). With ``text`` (standard input), that text is checked as the
+    file ``path``: its ``use`` of a relative file resolves from ``path``'s folder."""
+    if text is not None:
+        loader = CachingLoader({})
+        directory = Path(path).parent if not path.startswith("<") else None
+        loaded = loader.load_text(text, path, directory)
+        return semantic_loader._finish(loader, loaded, path)
     if not Path(path).is_file():
         # The plain loader reports the unreadable file (VH901); rules never reach up
         # into the command line for it.

@@ -24,7 +24,7 @@ from pathlib import Path
 from vhdsl.diagnostics.model import Diagnostic
 from vhdsl.rules.config import UNSILENCEABLE, Config
 
-SKIPPED_FOLDERS = {"node_modules", "__pycache__"}
+from vhdsl.discovery import STDIN, collect_files  # noqa: F401 - re-exported for the commands
 
 
 @dataclass
@@ -37,45 +37,15 @@ class LintResult:
     sources: dict = field(default_factory=dict)
 
 
-def collect_files(paths: list[str]) -> tuple[list[str], list[Diagnostic]]:
-    """The .vh files named by ``paths`` (files as given, folders recursively), each
-    once, and VH901 for paths that do not exist."""
-    from vhdsl.diagnostics import diagnostic
-
-    files: list[str] = []
-    seen: set[Path] = set()
-    problems: list[Diagnostic] = []
-
-    def add(path: Path, shown: str) -> None:
-        resolved = path.resolve()
-        if resolved not in seen:
-            seen.add(resolved)
-            files.append(shown)
-
-    for raw in paths:
-        path = Path(raw)
-        if path.is_dir():
-            found = []
-            for folder, subfolders, names in os.walk(path):
-                subfolders[:] = sorted(d for d in subfolders if not d.startswith(".") and d not in SKIPPED_FOLDERS)
-                found.extend(Path(folder) / n for n in names if n.endswith(".vh"))
-            for file in sorted(found, key=lambda p: p.relative_to(path).parts):
-                add(file, str(file))
-        elif path.is_file():
-            add(path, raw)
-        else:
-            problems.append(diagnostic("VH901", f"cannot read `{raw}`: it does not exist", None))
-    return files, problems
-
-
-def lint_file(path: str, config: Config, rules=None) -> tuple[list[Diagnostic], dict]:
-    """Check and lint one file: (diagnostics in stable order, the sources they need)."""
+def lint_file(path: str, config: Config, rules=None, text: str | None = None) -> tuple[list[Diagnostic], dict]:
+    """Check and lint one file: (diagnostics in stable order, the sources they need).
+    With ``text``, that text (standard input) is linted as the file ``path``."""
     from vhdsl.diagnostics import diagnostic
     from vhdsl.rules.base import Context, all_rules
     from vhdsl.rules.module_cache import analyze
 
     rules = rules if rules is not None else [r() for r in all_rules() if config.enabled(r.code)]
-    program, diagnostics, sources = analyze(path)
+    program, diagnostics, sources = analyze(path, text)
     diagnostics = list(diagnostics)
     if program is not None:
         ctx = Context(program, sources, config, path)
@@ -132,11 +102,17 @@ def _lint_one(job):
     return lint_file(path, config)
 
 
-def lint_paths(paths: list[str], config: Config, jobs: int = 1, progress=None) -> LintResult:
+def lint_paths(paths: list[str], config: Config, jobs: int = 1, progress=None, stdin: tuple[str, str] | None = None) -> LintResult:
     """Lint every file under ``paths``; ``jobs`` worker processes (1: in this process);
-    ``progress(done, total)`` is called after each file when given."""
+    ``progress(done, total)`` is called after each file when given. ``-`` in ``paths``
+    is ``stdin``: (the name to show and configure it by, its text)."""
     files, problems = collect_files(paths)
     result = LintResult(files, list(problems))
+    if STDIN in files:
+        shown, text = stdin if stdin is not None else ("<stdin>", "")
+        result.files = [shown if f == STDIN else f for f in files]
+        files = [f for f in files if f != STDIN]
+        _collect(result, [lint_file(shown, config, text=text)], 1, None)
     if not files:
         return result
     jobs = max(1, min(jobs, len(files)))

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from vhdsl.diagnostics import Diagnostic, Label, diagnostic
+from vhdsl.diagnostics.codes import cannot_read
 from vhdsl.semantic.model import Motion, Program, Skeleton
 from vhdsl.semantic.motion import build_motion
 from vhdsl.diagnostics.suggest import did_you_mean
@@ -71,8 +72,7 @@ class Loader:
         try:
             data = path.read_bytes()
         except OSError as error:
-            reason = error.strerror or str(error)
-            self.report(diagnostic("VH901", f"cannot read `{display}`: {reason}", use_span))
+            self.report(cannot_read(display, error, use_span))
             return None
         try:
             text = data.decode("utf-8")

@@ -107,7 +107,7 @@ class SkeletonBuilder:
             if expected is not None and value.dim != expected:
                 self.report(diagnostic("VH111", f"`{name}` must be {units.kind_name(expected)}, not {units.kind_name(value.dim)}", where))
             elif expected is not None and value.si <= 0:
-                prefix = f"--param {name}: " if where is None else ""
+                prefix = f"parameter `{name}`: " if where is None else ""
                 self.report(diagnostic("VH112", f"{prefix}`{name}` must be positive", where, help="a body height or mass is a positive quantity"))
                 # A nominal value keeps every length from failing in turn.
                 value = Value(1.75 if name == "height" else 70.0, expected)
@@ -125,9 +125,9 @@ class SkeletonBuilder:
             self.report(
                 diagnostic(
                     "VH111",
-                    f"--param {name}: `{name}` is {units.kind_name(default.dim)}, but the value given is {units.kind_name(given.dim)}",
+                    f"parameter `{name}` is {units.kind_name(default.dim)}, but the value given for it is {units.kind_name(given.dim)}",
                     None,
-                    help=f"give it in {units.EXAMPLE_UNIT.get(default.dim, 'the same unit kind')}, e.g. --param {name}=1.8m"
+                    help=f"give it in {units.EXAMPLE_UNIT.get(default.dim, 'the same unit kind')}, e.g. --param {name}=1.8m or params={{\"{name}\": \"1.8 m\"}}"
                     if default.dim == LENGTH
                     else "give the value with a unit of the parameter's kind",
                 )

@@ -12,6 +12,7 @@ reporting VH1xx diagnostics; later stages only ever see SI floats.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import Callable, NamedTuple
 
@@ -88,6 +89,28 @@ class Value(NamedTuple):
 
     si: float
     dim: Dim
+
+
+_QUANTITY = re.compile(r"\s*([-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z%]*)\s*")
+
+
+def parse_quantity(text: str) -> Value:
+    """``"1.8 m"``, ``"180cm"``, ``"70 kg"``, ``"3"`` -> a Value in SI.
+
+    The form of ``--param`` and of string values in the Python API's ``params``. Raises
+    ValueError saying what is wrong: not a number, an unknown unit, or a relative unit
+    (``H``, ``BM``) that would need the very parameter being set.
+    """
+    match = _QUANTITY.fullmatch(text)
+    if not match:
+        raise ValueError(f"`{text}` is not a number with a unit, e.g. 1.8m or 70kg")
+    number, unit = float(match.group(1)), match.group(2)
+    if unit in RELATIVE_UNITS:
+        raise ValueError(f"`{unit}` is relative to a parameter; give an absolute unit")
+    if unit and unit not in UNITS:
+        raise ValueError(f"unknown unit `{unit}` (known: {', '.join(UNITS)})")
+    factor, dim = UNITS[unit] if unit else (1.0, NONE)
+    return Value(number * factor, dim)
 
 
 @dataclass
