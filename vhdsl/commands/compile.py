@@ -130,7 +130,8 @@ def _compile_one(args, path: str, output: str, target: str, params, stdin=None) 
     from vhdsl.files import write_atomic
 
     try:
-        Path(output).parent.mkdir(parents=True, exist_ok=True)
+        if Path(args.file).is_dir():  # a folder compiles into a tree that may not exist yet
+            Path(output).parent.mkdir(parents=True, exist_ok=True)
         write_atomic(output, data)
     except OSError as error:
         print_diagnostics([diagnostic("VH901", f"cannot write `{output}`: {error.strerror or error}", None)], {}, args.format)
