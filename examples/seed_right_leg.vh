@@ -30,7 +30,9 @@
 // translations still come out in world axes.
 //
 // The leg's own proportions are those of the stdlib Humanoid (seed Table 1: thigh
-// 0.211 H, shank 0.237 H; foot after Winter). The seed's leg is driven only by the
+// 0.211 H, shank 0.237 H); its masses, COMs and radii of gyration are Winter's (Table
+// 4.1), like the stdlib's: the seed's Table 1 COMs do not fit its radii (see section 4
+// of stdlib/humanoid.vh). The seed's leg is driven only by the
 // root translation, so the leg joints are declared (with AAOS limits) but not animated.
 // Sign conventions (this leg is declared directly, not mirrored; joint frames are the
 // rotated r_hip frame, in which the leg faces local +Z):
@@ -52,8 +54,8 @@ skeleton SeedRightLeg(height = 1.75 m, body_mass = 70 kg) {
             ry [-45 deg, 45 deg]    // external / internal rotation
         segment r_thigh {
             length 0.211 H
-            mass 0.100 BM
-            com 0.455
+            mass 0.100 BM           // Winter Table 4.1, as in stdlib/humanoid.vh
+            com 0.433
             gyration 0.540 about proximal
         }
     }
@@ -63,8 +65,8 @@ skeleton SeedRightLeg(height = 1.75 m, body_mass = 70 kg) {
         dof rx [0 deg, 135 deg]
         segment r_calf {
             length 0.237 H
-            mass 0.0465 BM
-            com 0.4049
+            mass 0.0465 BM          // Winter Table 4.1
+            com 0.433
             gyration 0.528 about proximal
         }
     }

@@ -83,9 +83,22 @@
 //   Dempster 1955), as fractions of body mass: hand 0.006, forearm 0.016, upper arm
 //   0.028, thigh 0.100, shank 0.0465, foot 0.0145, head and neck 0.081, thorax and
 //   abdomen 0.355, pelvis 0.142 (sum 1.000).
-//   com and gyration of hand, forearm, upper arm, thigh and shank: the seed's Table 1 (C/l
-//   and rho/l, both from the proximal end; the rho values are Winter's about the proximal
-//   end). Foot (ankle -> ball, Winter's foot segment): com 0.50, rho 0.690 about proximal.
+//   com and gyration of every limb segment: Winter's Table 4.1 too (C from the proximal
+//   end and rho about the proximal end, fractions of the segment length), one consistent
+//   source, so that the parallel-axis theorem holds (rho_proximal^2 = rho_com^2 + C^2,
+//   lint VH205) and every moment of inertia is positive:
+//     segment        C      rho_com  rho_proximal   (Winter 2009, Table 4.1)
+//     upper arm    0.436    0.322    0.542
+//     forearm      0.430    0.303    0.526
+//     hand         0.506    0.297    0.587
+//     thigh        0.433    0.323    0.540
+//     shank        0.433    0.302    0.528
+//     foot         0.50     0.475    0.690         (ankle -> ball, Winter's foot segment)
+//   The seed's Table 1 pairs Winter's proximal radii with other COM positions (upper arm
+//   C 0.5506, hand 0.6306: larger than rho, i.e. a negative moment about the COM, which
+//   vhc would have to replace; thigh 0.455, shank 0.4049: off by 3-4 %). That table stays
+//   in vhdsl as data and as the lint reference (`table seed`: lengths and masses), and
+//   examples/seed_right_leg.vh keeps its numbers as the paper prints them.
 //   Trunk parts: Table 1's trunk row (C 0.660, rho 0.830) describes the trunk as one rigid
 //   body and cannot be shared out between three segments, so they take Winter's COMs
 //   re-expressed on these segments (pelvis 0.105 from L4-L5 -> 0.895 from the root end;
@@ -181,8 +194,8 @@ skeleton Humanoid(height = 1.75 m, body_mass = 70 kg) {
             ry [-45 deg, 45 deg]    // internal / external rotation (> 0)
         segment l_thigh {
             length 0.211 H
-            mass 0.100 BM
-            com 0.455
+            mass 0.100 BM           // Winter Table 4.1 thigh
+            com 0.433
             gyration 0.540 about proximal
         }
     }
@@ -192,8 +205,8 @@ skeleton Humanoid(height = 1.75 m, body_mass = 70 kg) {
         dof rx [0 deg, 135 deg]     // flexion (> 0)
         segment l_calf {
             length 0.237 H
-            mass 0.0465 BM
-            com 0.4049
+            mass 0.0465 BM          // Winter Table 4.1 leg (shank)
+            com 0.433
             gyration 0.528 about proximal
         }
     }
@@ -204,7 +217,7 @@ skeleton Humanoid(height = 1.75 m, body_mass = 70 kg) {
         segment l_talus {           // hindfoot: ankle -> ball of the foot
             length 0.065 H
             direction (0, -0.6, 0.8)
-            mass 0.0145 BM
+            mass 0.0145 BM          // Winter Table 4.1 foot
             com 0.50
             gyration 0.690 about proximal
         }
@@ -230,8 +243,8 @@ skeleton Humanoid(height = 1.75 m, body_mass = 70 kg) {
             ry [-70 deg, 90 deg]    // internal / external rotation (> 0)
         segment l_upperarm {
             length 0.202 H
-            mass 0.028 BM
-            com 0.5506
+            mass 0.028 BM           // Winter Table 4.1 upper arm
+            com 0.436
             gyration 0.542 about proximal
         }
     }
@@ -242,8 +255,8 @@ skeleton Humanoid(height = 1.75 m, body_mass = 70 kg) {
             ry [-80 deg, 80 deg]    // pronation / supination (> 0)
         segment l_forearm {
             length 0.151 H
-            mass 0.016 BM
-            com 0.4306
+            mass 0.016 BM           // Winter Table 4.1 forearm
+            com 0.430
             gyration 0.526 about proximal
         }
     }
@@ -254,8 +267,8 @@ skeleton Humanoid(height = 1.75 m, body_mass = 70 kg) {
             rx [-20 deg, 30 deg]    // radial (< 0) / ulnar (> 0) deviation
         segment l_carpal {          // the hand (H-Anim 2.0 segment name)
             length 0.108 H
-            mass 0.006 BM
-            com 0.6306
+            mass 0.006 BM           // Winter Table 4.1 hand
+            com 0.506
             gyration 0.587 about proximal
             site l_hand_tip at end
         }

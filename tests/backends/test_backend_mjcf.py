@@ -130,13 +130,21 @@ def test_mj_kinematics_at_every_keyframe_agrees_with_vhc_fk(case_id, mjcf_files)
         assert worst <= TOLERANCE, f"{motion}: {worst:.2e} m"
 
 
-def test_seed_arm_and_hand_inertias_are_raised_with_a_warning(mjcf_files):
-    """The seed data gives the upper arm and the hand no moment about their centre of
-    mass; MJCF gets a small positive one, and VH720 says so at the segment."""
+def test_the_stdlib_needs_no_raised_inertia_and_a_tiny_body_gets_one(mjcf_files, tmp_path):
+    """The stdlib's mass properties are valid (Winter's consistent rows, issue 15), so
+    MJCF writes them as they are; a body too small for MuJoCo's floor still gets a
+    positive moment, and VH720 says so at the segment."""
     _, err = mjcf_files["walk-Humanoid"]
+    assert "VH720" not in err
+    (tmp_path / "tiny.vh").write_text(
+        "skeleton Tiny {\n    joint r root {\n        dof rx\n        segment s {\n            length 1 mm\n            mass 10 kg\n        }\n    }\n}\n"
+    )
+    status, _, err = vhc_main("compile", tmp_path / "tiny.vh", "-o", tmp_path / "tiny.xml", "--target", "mjcf")
+    assert status == 0, err
     raised = re.findall(r"warning\[VH720\]: principal moments of inertia of body `(\w+)`", err)
-    assert raised == ["l_shoulder", "l_radiocarpal", "r_shoulder", "r_radiocarpal"]
-    assert "humanoid.vh:231" in err
+    assert raised == ["r"]
+    assert "tiny.vh:4" in err
+    mujoco.MjModel.from_xml_path(str(tmp_path / "tiny.xml"))
 
 
 def test_keyframe_rate_and_determinism(tmp_path):

@@ -51,8 +51,12 @@ def test_defaults_and_inconsistent_data_are_reported():
     assert rod.transverse == pytest.approx(2.0 * 0.5**2 / 12.0)  # a uniform rod
     assert ROD_GYRATION == pytest.approx(1 / np.sqrt(12))
     # The seed's hand: ρ = 0.587 about the proximal end but C = 0.6306 — no real body.
+    # Its moment would be negative; the uniform rod stands in, so every principal
+    # moment stays positive, and `assumed` says so.
     hand = segment_mass_properties(0.19, DOWN, 0.42, 0.6306, 0.587, "proximal")
-    assert hand.transverse == 0.0 and "gyration<com" in hand.assumed
+    assert "gyration<com" in hand.assumed
+    assert hand.transverse == pytest.approx(0.42 * 0.19**2 / 12.0)
+    assert (np.linalg.eigvalsh(hand.inertia) > 0).all()
 
 
 def test_humanoid_total_mass_and_com_height(humanoid):
@@ -68,8 +72,11 @@ def test_humanoid_total_mass_and_com_height(humanoid):
     # The figure stands on y = 0 and is `height` tall.
     low, high = humanoid.rest_vertical_extent()
     assert low == pytest.approx(0.0, abs=1e-12) and high == pytest.approx(1.75)
-    carpal = next(s for s in humanoid.segments if s.name == "l_carpal")
-    assert "gyration<com" in carpal.mass_properties.assumed  # the seed's hand row
+    # Every segment with mass has positive principal moments (Winter's consistent rows).
+    for s in humanoid.segments:
+        if s.mass > 0:
+            assert (np.linalg.eigvalsh(s.inertia) > 0).all(), s.name
+            assert "gyration<com" not in s.mass_properties.assumed, s.name
 
 
 def test_com_fraction_does_not_depend_on_height_but_mass_scales():

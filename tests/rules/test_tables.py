@@ -78,3 +78,41 @@ def test_kind_overrides_win():
     assert segment_kind("l_femur_bone", {"femur_bone": "thigh"}) == "thigh"
     assert segment_kind("l_thigh", {"l_thigh": ""}) is None
     assert joint_kind("l_talocrural") == "ankle" and joint_kind("l_ankle_joint", {"ankle_joint": "ankle"}) == "ankle"
+
+
+# de Leva (1996), J. Biomech. 29(9):1223-1230, Table 4: mean segment lengths (mm) and
+# statures, as published (checked against two independent transcriptions; see the
+# tables' notes). The tables store length / stature.
+DE_LEVA_MM = {
+    "de_leva": (1741.0, {"upper_arm": 281.7, "forearm": 268.9, "thigh": 422.2, "shank": 434.0}),
+    "de_leva_female": (1735.0, {"upper_arm": 275.1, "forearm": 264.3, "thigh": 368.5, "shank": 432.3}),
+}
+
+
+@pytest.mark.parametrize("name", sorted(DE_LEVA_MM))
+def test_de_leva_lengths_are_the_published_table_4(name):
+    stature, lengths = DE_LEVA_MM[name]
+    table = load_table(name)
+    for kind, mm in lengths.items():
+        assert table.segments[kind].length == pytest.approx(mm / stature, abs=5e-5), kind
+    assert "Table 4" in table.source and any("281.7" in note for note in table.notes)
+
+
+def test_the_stdlib_uses_winters_consistent_rows():
+    """stdlib/humanoid.vh takes each limb segment's mass, C and proximal radius from one
+    row of Winter's Table 4.1, so that no segment needs a replaced moment."""
+    import vhdsl
+    from tests.conftest import ROOT
+
+    winter = load_table("winter")
+    skeleton = vhdsl.load(ROOT / "stdlib" / "humanoid.vh").skeleton()
+    checked = set()
+    for s in skeleton.segments:
+        kind = segment_kind(s.name)
+        assert "gyration<com" not in s.mass_properties.assumed, s.name
+        if kind in ("hand", "forearm", "upper_arm", "thigh", "shank", "foot"):
+            norm = winter.segments[kind]
+            assert s.com_fraction == pytest.approx(norm.com), s.name
+            assert s.mass == pytest.approx(norm.mass * 70.0), s.name
+            checked.add(kind)
+    assert checked == {"hand", "forearm", "upper_arm", "thigh", "shank", "foot"}

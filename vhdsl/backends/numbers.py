@@ -207,9 +207,26 @@ def general(values, digits: int = 6, *, sep: str = " ") -> str:
     return sep.join(out)
 
 
+#: Products of inertia smaller than this fraction of the largest principal moment are
+#: written as 0: below the three significant digits the anthropometric tables give, and
+#: what a frame turned by a rounded angle (the seed's ``-1.571 rad``) leaves behind —
+#: without it such noise writes negative entries into a field whose range is [0, ∞).
+INERTIA_NOISE = 1e-3
+
+
+def inertia(tensor) -> str:
+    """A 3×3 inertia tensor (kg·m², row-major) as :func:`general` writes it, with the
+    products of inertia below :data:`INERTIA_NOISE` of the largest moment set to 0."""
+    t = np.array(tensor, dtype=np.float64).reshape(3, 3)
+    scale = float(np.abs(np.diag(t)).max(initial=0.0))
+    off = ~np.eye(3, dtype=bool)
+    t[off & (np.abs(t) <= INERTIA_NOISE * scale)] = 0.0
+    return general(t)
+
+
 def one(value: float, decimals: int) -> str:
     """A single value, same rules as :func:`fixed`."""
     return fixed(np.array([value], dtype=float), decimals)
 
 
-__all__ = ["ANGLE_DECIMALS", "KEY_DECIMALS", "fixed", "general", "length_decimals", "one"]
+__all__ = ["ANGLE_DECIMALS", "INERTIA_NOISE", "KEY_DECIMALS", "fixed", "general", "inertia", "length_decimals", "one"]

@@ -164,7 +164,7 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             if s.mass > 0:
                 seg["mass"] = numbers.general([s.mass])
                 seg["com"] = fmt.vec(Qj @ s.com + cj)
-                seg["inertia"] = numbers.general(Qj @ s.inertia @ Qj.T)
+                seg["inertia"] = numbers.inertia(Qj @ s.inertia @ Qj.T)
             for site in world.sites_of.get(s.name, []):
                 order["sites"].append(names.hanim(site.name))
                 seg["sites"].append(

@@ -16,9 +16,11 @@ axis perpendicular to the segment) and one axial moment I_a.
 * **Missing data**: a segment without ``mass`` weighs 0 kg; without ``com`` its COM is
   at the middle (0.5); without ``gyration`` it is a uniform slender rod,
   ρ_com = 1/√12. Each default is listed in :attr:`MassProperties.assumed`.
-* **Inconsistent data**: a proximal ρ smaller than C (the seed's hand: ρ = 0.587,
-  C = 0.6306) would give a negative moment; it is clamped to 0 and reported in
-  ``assumed`` as "gyration<com", so a linter can flag it.
+* **Inconsistent data**: a proximal ρ smaller than C (the seed's Table 1 hand:
+  ρ = 0.587, C = 0.6306) would give a negative transverse moment, and clamping it to 0
+  a body no simulator or X3D checker accepts. The uniform slender rod's ρ_com = 1/√12
+  is used instead and reported in ``assumed`` as "gyration<com" (lint VH205 flags the
+  declaration), so every principal moment of a segment with mass is positive.
 
 Everything is SI: kg, m, kg·m².
 """
@@ -67,8 +69,8 @@ def segment_mass_properties(length: float, direction, mass: float | None, com: f
         squared = gyration**2 - (1.0 - com) ** 2
     else:
         squared = gyration**2
-    if squared < 0.0:
-        squared = 0.0
+    if squared <= 0.0:
+        squared = ROD_GYRATION**2
         assumed.append("gyration<com")
     transverse = mass * squared * length**2
     axial = AXIAL_RATIO * transverse
