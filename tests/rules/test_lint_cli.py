@@ -38,8 +38,10 @@ def test_exit_codes(tmp_path):
     assert vhc(str(error)).returncode == 1
     assert vhc(str(tmp_path / "missing.vh")).returncode == 2
     assert vhc("--select", "VH999", str(clean)).returncode == 2
+    # the configuration nearest to the file counts (as in ruff), and a bad one is exit 2
+    shutil.copy(clean, tmp_path / "clean.vh")
     (tmp_path / "vhc.toml").write_text("tables = 1\n")
-    result = vhc(str(clean), cwd=tmp_path)
+    result = vhc("clean.vh", cwd=tmp_path)
     assert result.returncode == 2 and "unknown key `tables`" in result.stderr
 
 

@@ -57,45 +57,56 @@ def run(args) -> int:
     from pathlib import Path
 
     from vhdsl.diagnostics.render import RENDERERS
-    from vhdsl.rules.config import ConfigError, check_selector, load_config
-    from vhdsl.rules.runner import ProgressBar, collect_files, lint_paths
+    from vhdsl.rules.config import ConfigError, ConfigFinder, check_selector
+    from vhdsl.rules.runner import ProgressBar, lint_paths
 
     try:
-        config = load_config(Path(args.config) if args.config else None)
         select, ignore = _codes(args.select), _codes(args.ignore)
         for selector in (select or []) + (ignore or []):
             check_selector(selector, "--select/--ignore")
     except ConfigError as error:
         raise UsageError(str(error)) from None
-    if select is not None:
-        config.select = select
-    if ignore:
-        config.ignore = config.ignore + ignore
-    if args.strict:
-        config.strict = True
-    if args.table is not None:
+    table = args.table
+    if table is not None:
         from vhdsl.anthropometry import TABLES
 
-        if args.table not in TABLES:
-            raise UsageError(f"--table: unknown table `{args.table}` (known: {', '.join(TABLES)})")
-        config.table_override = args.table
+        if table not in TABLES:
+            raise UsageError(f"--table: unknown table `{table}` (known: {', '.join(TABLES)})")
     if args.jobs is not None and args.jobs < 1:
         raise UsageError("-j takes a positive number of processes")
+
+    def adjust(config):
+        """The command line wins over every configuration file."""
+        if select is not None:
+            config.select = select
+        if ignore:
+            config.ignore = config.ignore + ignore
+        if args.strict:
+            config.strict = True
+        if table is not None:
+            config.table_override = table
+        return config
 
     fmt = args.format
     if fmt == "auto":
         fmt = "github" if os.environ.get("GITHUB_ACTIONS") else "text"
-    jobs = args.jobs
-    if jobs is None:
-        files, _ = collect_files(args.paths)
-        jobs = (os.cpu_count() or 1) if len(files) >= PARALLEL_FROM else 1
     progress = ProgressBar() if not args.no_progress and ProgressBar.wanted() else None
     stdin = read_stdin(args) if STDIN in args.paths else None
     try:
-        result = lint_paths(args.paths, config, jobs=jobs, progress=progress, stdin=stdin)
+        finder = ConfigFinder(Path(args.config) if args.config else None, adjust)
+        jobs = args.jobs
+        if jobs is None:
+            from vhdsl.discovery import collect_files
+
+            files, _ = collect_files(args.paths, skip=finder.skip, gitignore=finder.respect_gitignore)
+            jobs = (os.cpu_count() or 1) if len(files) >= PARALLEL_FROM else 1
+        result = lint_paths(args.paths, finder, jobs=jobs, progress=progress, stdin=stdin)
+    except ConfigError as error:
+        raise UsageError(str(error)) from None
     finally:
         if progress is not None:
             progress.close()
+    strict_files = {f for f in result.files if finder.for_path(f).strict}
 
     diagnostics = result.diagnostics
     if args.statistics:
@@ -125,7 +136,10 @@ def run(args) -> int:
             sys.stderr.write(f"vhc: {n} file(s) linted, no problems\n")
     if any(d.code in ("VH901", "VH902") and d.span is None for d in diagnostics):
         return EXIT_FAILURE
-    if (errors or (config.strict and warnings)) and not args.exit_zero:
+    failing_warnings = any(
+        d.severity.value == "warning" and ((d.span is not None and d.span.path in strict_files) or args.strict) for d in diagnostics
+    )
+    if (errors or failing_warnings) and not args.exit_zero:
         return EXIT_ERRORS
     return EXIT_OK
 

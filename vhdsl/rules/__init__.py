@@ -28,4 +28,6 @@ RULE_MODULES = [
     "motion.angular_speed",
     "style.unused_segment",
     "style.unused_site",
+    "style.unused_allow",
+    "style.unknown_allow",
 ]

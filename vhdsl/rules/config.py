@@ -1,9 +1,12 @@
 """Lint configuration: ``[tool.vhc]`` in ``pyproject.toml``, or a ``vhc.toml``.
 
-The file is found by walking up from the current folder: in each folder a
-``vhc.toml`` wins over a ``pyproject.toml``, and a ``pyproject.toml`` counts only when
-it has a ``[tool.vhc]`` table. ``vhc lint --config FILE`` names one explicitly. In
-``vhc.toml`` the keys sit at the top level; in ``pyproject.toml`` under ``[tool.vhc]``::
+Each linted file gets the configuration nearest to it, as ruff does: walking up from
+the file's folder, in each folder a ``vhc.toml`` wins over a ``pyproject.toml``, and a
+``pyproject.toml`` counts only when it has a ``[tool.vhc]`` table (a ``pyproject.toml``
+that is not valid TOML is an error, not skipped). With none found, the defaults.
+``vhc lint --config FILE`` names one file for every path. :class:`ConfigFinder` does
+the search, once per folder. In ``vhc.toml`` the keys sit at the top level; in
+``pyproject.toml`` under ``[tool.vhc]``::
 
     [tool.vhc]
     table = "winter"                 # for skeletons that declare no `table`
@@ -11,6 +14,12 @@ it has a ``[tool.vhc]`` table. ``vhc lint --config FILE`` names one explicitly. 
     select = ["VH2", "VH404"]        # codes, code prefixes, names or groups
     ignore = ["style"]
     strict = false                   # true: warnings fail too
+    exclude = [".*", "build", "dist"]  # globs not walked into (replaces the defaults)
+    extend-exclude = ["generated/**"]  # globs added to them
+    respect-gitignore = true         # skip what .gitignore ignores (default)
+
+    [tool.vhc.per-file-ignores]      # glob (relative to this file's folder) -> selectors
+    "motions/falls/*.vh" = ["VH404", "motion"]
 
     [tool.vhc.tolerances]            # each rule's one threshold, by code or name
     "anthropometry.segment-length" = 0.15
@@ -46,7 +55,12 @@ else:  # pragma: no cover - Python 3.10
 #: parse, or could not be read, was not checked at all.
 UNSILENCEABLE = ("VH0", "VH9")
 
-KEYS = {"table", "target", "select", "ignore", "strict", "tolerances", "severity", "segment-kinds", "joint-kinds"}
+KEYS = {
+    "table", "target", "select", "ignore", "strict", "tolerances", "severity", "segment-kinds", "joint-kinds",
+    "exclude", "extend-exclude", "per-file-ignores", "respect-gitignore",
+}
+#: What a folder walk skips unless ``exclude`` says otherwise (ruff's defaults, for .vh).
+DEFAULT_EXCLUDE = [".*", "node_modules", "__pycache__", "build", "dist"]
 
 
 class ConfigError(Exception):
@@ -70,6 +84,44 @@ class Config:
     path: str | None = None
     #: ``vhc lint --table NAME``: compare every skeleton with NAME, whatever it declares.
     table_override: str | None = None
+    exclude: list[str] = field(default_factory=lambda: list(DEFAULT_EXCLUDE))
+    extend_exclude: list[str] = field(default_factory=list)
+    per_file_ignores: dict[str, list[str]] = field(default_factory=dict)
+    respect_gitignore: bool = True
+
+    @property
+    def root(self) -> Path | None:
+        """The folder of the configuration file; exclude and per-file globs are relative to it."""
+        return Path(self.path).resolve().parent if self.path and Path(self.path).exists() else None
+
+    def excludes(self, path: Path) -> bool:
+        """Whether a folder walk skips ``path`` (exclude and extend-exclude globs, matched
+        against the path relative to :attr:`root` — or the current folder — and its name)."""
+        from vhdsl.discovery import glob_regex
+
+        relative = _relative(path, self.root)
+        for pattern in self.exclude + self.extend_exclude:
+            regex = glob_regex(pattern.strip("/"), "/" in pattern.strip("/"))
+            if regex.fullmatch(relative):
+                return True
+        return False
+
+    def for_file(self, path: str) -> "Config":
+        """This configuration with the ``per-file-ignores`` that match ``path`` added to ``ignore``."""
+        if not self.per_file_ignores:
+            return self
+        from dataclasses import replace
+
+        from vhdsl.discovery import glob_regex
+
+        relative = _relative(Path(path), self.root)
+        extra = [
+            selector
+            for pattern, selectors in self.per_file_ignores.items()
+            if glob_regex(pattern.strip("/"), "/" in pattern.strip("/")).fullmatch(relative)
+            for selector in selectors
+        ]
+        return replace(self, ignore=self.ignore + extra) if extra else self
 
     # ------------------------------------------------------------------ queries
     def tolerance(self, rule) -> float:
@@ -97,6 +149,14 @@ class Config:
         return default
 
 
+def _relative(path: Path, root: Path | None) -> str:
+    absolute = path.resolve()
+    try:
+        return absolute.relative_to(root or Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return absolute.as_posix().lstrip("/")
+
+
 def _name(code: str) -> str:
     from vhdsl.diagnostics.codes import CODES
 
@@ -112,21 +172,79 @@ def matches(selector: str, code: str, name: str) -> bool:
 
 
 def find_config(start: Path | None = None) -> Path | None:
-    """The nearest vhc.toml, or pyproject.toml with [tool.vhc], from ``start`` up."""
+    """The nearest vhc.toml, or pyproject.toml with [tool.vhc], from ``start`` up.
+    A pyproject.toml that cannot be read as TOML is a ConfigError: it may hold the
+    [tool.vhc] table meant for this run."""
     folder = (start or Path.cwd()).resolve()
     for candidate in [folder, *folder.parents]:
-        vhc = candidate / "vhc.toml"
-        if vhc.is_file():
-            return vhc
-        pyproject = candidate / "pyproject.toml"
-        if pyproject.is_file():
-            try:
-                data = tomllib.loads(pyproject.read_text(encoding="utf-8"))
-            except (OSError, tomllib.TOMLDecodeError):
-                continue
-            if "vhc" in data.get("tool", {}):
-                return pyproject
+        found = _config_in(candidate)
+        if found is not None:
+            return found
     return None
+
+
+def _config_in(folder: Path) -> Path | None:
+    vhc = folder / "vhc.toml"
+    if vhc.is_file():
+        return vhc
+    pyproject = folder / "pyproject.toml"
+    if pyproject.is_file():
+        try:
+            data = tomllib.loads(pyproject.read_text(encoding="utf-8"))
+        except OSError as error:
+            raise ConfigError(f"cannot read `{pyproject}`: {error.strerror or error}") from None
+        except tomllib.TOMLDecodeError as error:
+            raise ConfigError(f"`{pyproject}` is not valid TOML: {error}") from None
+        if "vhc" in data.get("tool", {}):
+            return pyproject
+    return None
+
+
+class ConfigFinder:
+    """The configuration of each file: ``explicit`` (``--config``) for all, else the
+    nearest one above the file (:func:`find_config`), each file read once; then
+    ``adjust`` (the command line's --select, --ignore, ...) applied to it."""
+
+    def __init__(self, explicit: Path | None = None, adjust=None):
+        self.adjust = adjust or (lambda config: config)
+        self._by_file: dict[Path | None, Config] = {}
+        self._by_folder: dict[Path, Config] = {}
+        self.explicit = self._load(explicit) if explicit is not None else None
+
+    @classmethod
+    def fixed(cls, config: Config) -> "ConfigFinder":
+        """A finder that gives ``config`` to every file (tests, the language server)."""
+        finder = cls()
+        finder.explicit = config
+        return finder
+
+    def _load(self, path: Path | None) -> Config:
+        key = Path(path).resolve() if path is not None else None
+        if key not in self._by_file:
+            self._by_file[key] = self.adjust(load_config(path, search=False))
+        return self._by_file[key]
+
+    def for_folder(self, folder: Path) -> Config:
+        if self.explicit is not None:
+            return self.explicit
+        key = folder.resolve()
+        if key not in self._by_folder:
+            self._by_folder[key] = self._load(find_config(key))
+        return self._by_folder[key]
+
+    def for_path(self, path: str | Path) -> Config:
+        """The configuration of the file ``path`` (``<stdin>``: of the current folder),
+        with its per-file ignores."""
+        path = Path(path)
+        folder = path.parent if str(path) and not str(path).startswith("<") else Path.cwd()
+        return self.for_folder(folder).for_file(str(path))
+
+    def skip(self, path: Path, is_dir: bool) -> bool:
+        """For :func:`vhdsl.discovery.walk`: the exclude globs of the path's configuration."""
+        return self.for_folder(path.parent).excludes(path)
+
+    def respect_gitignore(self, folder: Path) -> bool:
+        return self.for_folder(folder).respect_gitignore
 
 
 def load_config(path: Path | None = None, *, search: bool = True) -> Config:
@@ -172,10 +290,23 @@ def parse_config(data: dict, where: str = "configuration") -> Config:
             for selector in value:
                 check_selector(selector, f"{where}: `{key}`")
             setattr(config, key, list(value))
-    if "strict" in data:
-        if not isinstance(data["strict"], bool):
-            raise ConfigError(f"{where}: `strict` must be true or false")
-        config.strict = data["strict"]
+    for key, attr in (("strict", "strict"), ("respect-gitignore", "respect_gitignore")):
+        if key in data:
+            if not isinstance(data[key], bool):
+                raise ConfigError(f"{where}: `{key}` must be true or false")
+            setattr(config, attr, data[key])
+    for key, attr in (("exclude", "exclude"), ("extend-exclude", "extend_exclude")):
+        if key in data:
+            value = data[key]
+            if not isinstance(value, list) or not all(isinstance(p, str) and p for p in value):
+                raise ConfigError(f"{where}: `{key}` must be a list of glob patterns")
+            setattr(config, attr, list(value))
+    for pattern, selectors in _table(data, "per-file-ignores", where).items():
+        if not isinstance(selectors, list) or not all(isinstance(x, str) for x in selectors):
+            raise ConfigError(f"{where}: `per-file-ignores` of `{pattern}` must be a list of codes or names")
+        for selector in selectors:
+            check_selector(selector, f"{where}: `per-file-ignores`")
+        config.per_file_ignores[pattern] = list(selectors)
     by_key = {r.code: r for r in REGISTRY.values()} | {r.name: r for r in REGISTRY.values()}
     for key, value in _table(data, "tolerances", where).items():
         rule = by_key.get(key)

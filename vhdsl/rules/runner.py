@@ -22,7 +22,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from vhdsl.diagnostics.model import Diagnostic
-from vhdsl.rules.config import UNSILENCEABLE, Config
+from vhdsl.rules.config import UNSILENCEABLE, Config, ConfigFinder
 
 from vhdsl.discovery import STDIN, collect_files  # noqa: F401 - re-exported for the commands
 
@@ -61,14 +61,20 @@ def lint_file(path: str, config: Config, rules=None, text: str | None = None) ->
                         help="this is a bug in vhc, not in your file; please report it with the input",
                     )
                 )
-    diagnostics = apply_config(diagnostics, sources, config)
+    used: set = set()
+    diagnostics = apply_config(diagnostics, sources, config, used)
+    if path in sources:
+        findings = suppression_findings(sources[path], used, config, rules_ran=program is not None)
+        # An allow cannot hide what is wrong with allows (`allow style` would hide itself).
+        diagnostics.extend(apply_config(findings, {}, config))
     diagnostics.sort(key=lambda d: _order(d, path))
     needed = {d.span.path for d in diagnostics if d.span} | {l.span.path for d in diagnostics for l in d.labels}
     return diagnostics, {p: s for p, s in sources.items() if p in needed}
 
 
-def apply_config(diagnostics: list[Diagnostic], sources: dict, config: Config) -> list[Diagnostic]:
-    """Severity overrides, select/ignore and inline suppressions."""
+def apply_config(diagnostics: list[Diagnostic], sources: dict, config: Config, used: set | None = None) -> list[Diagnostic]:
+    """Severity overrides, select/ignore and inline suppressions; the suppressions that
+    hid a finding are added to ``used`` when it is given."""
     from vhdsl.diagnostics.codes import CODES
     from vhdsl.rules.suppress import suppressions
 
@@ -84,10 +90,53 @@ def apply_config(diagnostics: list[Diagnostic], sources: dict, config: Config) -
             if cache[d.span.path]:
                 line = source.location(d.span.start)[0]
                 name = CODES[d.code].name if d.code in CODES else d.code
-                if any(s.covers(d.code, name, line) for s in cache[d.span.path]):
+                hits = [s for s in cache[d.span.path] if s.covers(d.code, name, line)]
+                if hits:
+                    if used is not None:
+                        used.update(hits)
                     continue
         severity = config.severity_of(d.code, d.severity)
         out.append(d if severity is d.severity else replace(d, severity=severity))
+    return out
+
+
+def suppression_findings(source, used: set, config: Config, rules_ran: bool) -> list[Diagnostic]:
+    """VH504 for each selector of an allow in ``source`` that matches no code; VH503
+    for each allow that hid nothing (only when the lint rules ran on the file and the
+    allow names a code that is enabled: an allow for a rule switched off is not unused)."""
+    from vhdsl.diagnostics import diagnostic
+    from vhdsl.diagnostics.codes import CODES
+    from vhdsl.diagnostics.suggest import did_you_mean
+    from vhdsl.rules.suppress import suppressions
+
+    out: list[Diagnostic] = []
+    known = [*CODES, *(row.name for row in CODES.values())]
+    for s in suppressions(source):
+        for selector in s.unknown:
+            hint = did_you_mean(selector, known)
+            out.append(
+                diagnostic(
+                    "VH504",
+                    f"`{selector}` in this allow matches no code",
+                    s.span,
+                    label="unknown code",
+                    help=hint or "write a code (VH203), a prefix (VH2), a dotted name or a group (anthropometry); `vhc rule CODE` documents a code",
+                )
+            )
+        if not rules_ran or s in used or len(s.unknown) == len(s.selectors):
+            continue
+        enabled = any(s.matching(row.code, row.name) and config.enabled(row.code) for row in CODES.values())
+        if enabled:
+            shown = ", ".join(x for x in s.selectors if x not in s.unknown)
+            out.append(
+                diagnostic(
+                    "VH503",
+                    f"this allow ({shown}) suppresses nothing",
+                    s.span,
+                    label="unused",
+                    help="remove the comment: nothing on the lines it covers is reported any more",
+                )
+            )
     return out
 
 
@@ -102,22 +151,25 @@ def _lint_one(job):
     return lint_file(path, config)
 
 
-def lint_paths(paths: list[str], config: Config, jobs: int = 1, progress=None, stdin: tuple[str, str] | None = None) -> LintResult:
+def lint_paths(paths: list[str], config: Config | ConfigFinder, jobs: int = 1, progress=None, stdin: tuple[str, str] | None = None) -> LintResult:
     """Lint every file under ``paths``; ``jobs`` worker processes (1: in this process);
     ``progress(done, total)`` is called after each file when given. ``-`` in ``paths``
-    is ``stdin``: (the name to show and configure it by, its text)."""
-    files, problems = collect_files(paths)
+    is ``stdin``: (the name to show and configure it by, its text). ``config`` is one
+    Config for every file, or a ConfigFinder that gives each file its nearest one."""
+    finder = config if isinstance(config, ConfigFinder) else ConfigFinder.fixed(config)
+    files, problems = collect_files(paths, skip=finder.skip, gitignore=finder.respect_gitignore)
     result = LintResult(files, list(problems))
     if STDIN in files:
         shown, text = stdin if stdin is not None else ("<stdin>", "")
         result.files = [shown if f == STDIN else f for f in files]
         files = [f for f in files if f != STDIN]
-        _collect(result, [lint_file(shown, config, text=text)], 1, None)
+        _collect(result, [lint_file(shown, finder.for_path(shown), text=text)], 1, None)
     if not files:
         return result
     jobs = max(1, min(jobs, len(files)))
+    jobs_list = [(f, finder.for_path(f)) for f in files]
     if jobs == 1:
-        outcomes = (lint_file(f, config) for f in files)
+        outcomes = (lint_file(f, c) for f, c in jobs_list)
         return _collect(result, outcomes, len(files), progress)
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
@@ -131,7 +183,7 @@ def lint_paths(paths: list[str], config: Config, jobs: int = 1, progress=None, s
     # Chunks of several files keep the pickling round trips few; map keeps the order.
     chunk = max(1, min(16, len(files) // (jobs * 4)))
     with ProcessPoolExecutor(max_workers=jobs, initializer=_warm, mp_context=context) as pool:
-        outcomes = pool.map(_lint_one, [(f, config) for f in files], chunksize=chunk)
+        outcomes = pool.map(_lint_one, jobs_list, chunksize=chunk)
         return _collect(result, outcomes, len(files), progress)
 
 
