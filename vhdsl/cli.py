@@ -81,6 +81,26 @@ def read_stdin(args) -> tuple[str, str]:
     return (getattr(args, "stdin_filename", None) or "<stdin>"), sys.stdin.read()
 
 
+def find_files(paths: list[str]):
+    """:func:`vhdsl.discovery.collect_files` with, when a folder is walked, each folder's
+    configuration (its ``exclude`` globs and ``respect-gitignore``), so that `check`,
+    `compile` and `fmt` read the files `lint` would. A broken configuration is a
+    UsageError (exit 2)."""
+    from pathlib import Path
+
+    from vhdsl.discovery import collect_files
+
+    if not any(p != STDIN and Path(p).is_dir() for p in paths):
+        return collect_files(paths)
+    from vhdsl.rules.config import ConfigError, ConfigFinder
+
+    try:
+        finder = ConfigFinder()
+        return collect_files(paths, skip=finder.skip, gitignore=finder.respect_gitignore)
+    except ConfigError as error:
+        raise UsageError(str(error)) from None
+
+
 def analyze_path(path: str, params, stdin: tuple[str, str] | None = None):
     """Check one file: (Program | None, diagnostics, sources); a missing file is VH901.
     ``-`` is standard input, given as ``stdin`` = (name, text)."""

@@ -22,10 +22,10 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from vhdsl.discovery import collect_files
+    from vhdsl.cli import find_files
 
     params = parse_params(args.param)
-    files, problems = collect_files(args.files)
+    files, problems = find_files(args.files)
     stdin = read_stdin(args) if STDIN in files else None
     status = EXIT_FAILURE if problems else EXIT_OK
     all_diagnostics, all_sources = list(problems), {}

@@ -67,14 +67,14 @@ def run(args) -> int:
     if not folder:
         return _compile_one(args, args.file, args.output, target, params)
 
-    from vhdsl.discovery import walk
+    from vhdsl.cli import find_files
 
     suffix = {v: k for k, v in EXTENSIONS.items()}.get(target, ".xml")
     root, out = Path(args.file), Path(args.output)
     if out.exists() and not out.is_dir():
         raise UsageError(f"`{args.output}` is a file: compiling a folder needs an output folder")
     status = EXIT_OK
-    files = walk(root)
+    files = [Path(f) for f in find_files([args.file])[0]]
     for file in files:
         destination = out / file.relative_to(root).with_suffix(suffix)
         status = max(status, _compile_one(args, str(file), str(destination), target, params))

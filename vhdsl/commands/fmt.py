@@ -102,14 +102,14 @@ def run(args) -> int:
 
 def expand(paths: list[str]) -> list[str]:
     """Files as given, and for each folder its ``*.vh`` files in sorted order (the walk
-    every command shares, :func:`vhdsl.discovery.walk`)."""
-    from vhdsl.discovery import walk
+    every command shares: :func:`vhdsl.cli.find_files`). A missing path stays in the
+    list, for the loop to report."""
+    from vhdsl.cli import find_files
 
     out: list[str] = []
     for path in paths:
-        folder = Path(path)
-        if path != "-" and folder.is_dir():
-            out.extend(str(p) for p in walk(folder))
+        if path != "-" and Path(path).is_dir():
+            out.extend(find_files([path])[0])
         else:
             out.append(path)
     return out
