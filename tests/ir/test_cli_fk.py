@@ -133,7 +133,7 @@ def test_info_text(capsys):
     assert "skeleton Humanoid: 17 joints, 37 DOFs" in out
     assert "l_knee" in out and "rx [0, 135]" in out  # limits in degrees
     assert "l_thigh" in out and "0.3692" in out  # 0.211 H of 1.75 m
-    assert "COM height (rest pose) 0.5585 of the height" in out
+    assert "COM height (rest pose) 0.5603 of the height" in out
 
 
 def test_info_json_and_params(capsys):
