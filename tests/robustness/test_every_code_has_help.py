@@ -158,8 +158,9 @@ def test_internal_error_has_help(tmp_path, monkeypatch, capsys):
 def test_vh720_has_help(tmp_path, capsys):
     path = tmp_path / "a.vh"
     path.write_text(
+        # a body too small for MuJoCo's floor on principal moments: VH720 raises them
         "skeleton S { joint a root { at (0, 1, 0) m; dof rx\n"
-        "  segment s { length 0.5 m; mass 5 kg; com 0.5; gyration 0.01 about proximal } } }\n"
+        "  segment s { length 1 mm; mass 10 kg } } }\n"
     )
     capsys.readouterr()
     assert main(["compile", str(path), "-o", str(tmp_path / "a.xml"), "--target", "mjcf", "--format", "json"]) == 0

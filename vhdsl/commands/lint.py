@@ -15,7 +15,7 @@ from __future__ import annotations
 import os
 import sys
 
-from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, UsageError
+from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, read_stdin, stdin_argument
 
 FORMATS = ["auto", "text", "concise", "json", "github", "sarif"]
 #: Below this many files one process is faster than starting workers.
@@ -30,7 +30,7 @@ def register(sub) -> None:
         epilog="Exit status: 0 clean, 1 findings that fail (errors; warnings too with --strict), "
         "2 usage, configuration, I/O or internal error. Rules: docs/rules.md; configuration: docs/lint.md.",
     )
-    lint.add_argument("paths", nargs="+", metavar="PATH", help="a .vh file or a folder")
+    lint.add_argument("paths", nargs="+", metavar="PATH", help="a .vh file, a folder, or - for standard input")
     lint.add_argument("--format", choices=FORMATS, default="auto", help="output format (default: auto = github under GitHub Actions, else text)")
     lint.add_argument("--select", action="append", metavar="CODE", help="report only these codes, prefixes (VH2), names or groups; repeat or separate with commas")
     lint.add_argument("--ignore", action="append", metavar="CODE", help="do not report these codes, prefixes, names or groups")
@@ -41,6 +41,9 @@ def register(sub) -> None:
     lint.add_argument("-o", "--output", metavar="FILE", help="write the diagnostics to FILE instead of stdout")
     lint.add_argument("--no-progress", action="store_true", help="never draw the progress bar")
     lint.add_argument("-q", "--quiet", action="store_true", help="print no summary line")
+    lint.add_argument("--exit-zero", action="store_true", help="exit 0 even when findings fail (usage and I/O errors still exit 2)")
+    lint.add_argument("--statistics", action="store_true", help="print how many findings each code has, instead of the findings")
+    stdin_argument(lint)
     lint.set_defaults(handler=run)
 
 
@@ -54,50 +57,69 @@ def run(args) -> int:
     from pathlib import Path
 
     from vhdsl.diagnostics.render import RENDERERS, hidden_summary, limit_per_file
-    from vhdsl.rules.config import ConfigError, check_selector, load_config
-    from vhdsl.rules.runner import ProgressBar, collect_files, lint_paths
+    from vhdsl.rules.config import ConfigError, ConfigFinder, check_selector
+    from vhdsl.rules.runner import ProgressBar, lint_paths
 
     try:
-        config = load_config(Path(args.config) if args.config else None)
         select, ignore = _codes(args.select), _codes(args.ignore)
         for selector in (select or []) + (ignore or []):
             check_selector(selector, "--select/--ignore")
     except ConfigError as error:
         raise UsageError(str(error)) from None
-    if select is not None:
-        config.select = select
-    if ignore:
-        config.ignore = config.ignore + ignore
-    if args.strict:
-        config.strict = True
-    if args.table is not None:
+    table = args.table
+    if table is not None:
         from vhdsl.anthropometry import TABLES
 
-        if args.table not in TABLES:
-            raise UsageError(f"--table: unknown table `{args.table}` (known: {', '.join(TABLES)})")
-        config.table_override = args.table
+        if table not in TABLES:
+            raise UsageError(f"--table: unknown table `{table}` (known: {', '.join(TABLES)})")
     if args.jobs is not None and args.jobs < 1:
         raise UsageError("-j takes a positive number of processes")
+
+    def adjust(config):
+        """The command line wins over every configuration file."""
+        if select is not None:
+            config.select = select
+        if ignore:
+            config.ignore = config.ignore + ignore
+        if args.strict:
+            config.strict = True
+        if table is not None:
+            config.table_override = table
+        return config
 
     fmt = args.format
     if fmt == "auto":
         fmt = "github" if os.environ.get("GITHUB_ACTIONS") else "text"
-    jobs = args.jobs
-    if jobs is None:
-        files, _ = collect_files(args.paths)
-        jobs = (os.cpu_count() or 1) if len(files) >= PARALLEL_FROM else 1
     progress = ProgressBar() if not args.no_progress and ProgressBar.wanted() else None
+    stdin = read_stdin(args) if STDIN in args.paths else None
     try:
-        result = lint_paths(args.paths, config, jobs=jobs, progress=progress)
+        finder = ConfigFinder(Path(args.config) if args.config else None, adjust)
+        jobs = args.jobs
+        if jobs is None:
+            from vhdsl.discovery import collect_files
+
+            files, _ = collect_files(args.paths, skip=finder.skip, gitignore=finder.respect_gitignore)
+            jobs = (os.cpu_count() or 1) if len(files) >= PARALLEL_FROM else 1
+        result = lint_paths(args.paths, finder, jobs=jobs, progress=progress, stdin=stdin)
+    except ConfigError as error:
+        raise UsageError(str(error)) from None
     finally:
         if progress is not None:
             progress.close()
+    strict_files = {f for f in result.files if finder.for_path(f).strict}
 
     diagnostics = result.diagnostics
     # People's formats show the first diagnostics of each file and count the rest;
     # JSON and SARIF, for tools, carry every one. The counts below stay complete.
-    shown, hidden = (diagnostics, {}) if fmt in ("json", "sarif") else limit_per_file(diagnostics)
-    text = RENDERERS[fmt](shown, result.sources) if (shown or fmt in ("json", "sarif")) else ""
+    shown, hidden = (diagnostics, {}) if fmt in ("json", "sarif") or args.statistics else limit_per_file(diagnostics)
+    if args.statistics:
+        text = statistics(diagnostics, fmt)
+    elif fmt == "text" and shown:
+        from vhdsl.diagnostics.render import render_text, wants_color
+
+        text = render_text(shown, result.sources, color=not args.output and wants_color(sys.stdout))
+    else:
+        text = RENDERERS[fmt](shown, result.sources) if (shown or fmt in ("json", "sarif")) else ""
     if hidden:
         sys.stderr.write(hidden_summary(hidden))
     if args.output:
@@ -119,6 +141,28 @@ def run(args) -> int:
             sys.stderr.write(f"vhc: {n} file(s) linted, no problems\n")
     if any(d.code in ("VH901", "VH902") and d.span is None for d in diagnostics):
         return EXIT_FAILURE
-    if errors or (config.strict and warnings):
+    failing_warnings = any(
+        d.severity.value == "warning" and ((d.span is not None and d.span.path in strict_files) or args.strict) for d in diagnostics
+    )
+    if (errors or failing_warnings) and not args.exit_zero:
         return EXIT_ERRORS
     return EXIT_OK
+
+
+def statistics(diagnostics, fmt: str) -> str:
+    """ruff's ``--statistics``: one row per code, most frequent first —
+    ``count  code  name  [severity]`` as text, or a JSON list for ``--format json``."""
+    from collections import Counter
+
+    from vhdsl.diagnostics.codes import CODES
+
+    counts = Counter(d.code for d in diagnostics)
+    severity = {d.code: d.severity.value for d in diagnostics}
+    rows = sorted(counts.items(), key=lambda item: (-item[1], item[0]))
+    if fmt == "json":
+        import json
+
+        entries = [{"code": c, "name": CODES[c].name if c in CODES else c, "severity": severity[c], "count": n} for c, n in rows]
+        return json.dumps(entries, indent=2) + "\n"
+    width = max((len(str(n)) for _, n in rows), default=1)
+    return "".join(f"{str(n).rjust(width)}  {c}  {CODES[c].name if c in CODES else c}  [{severity[c]}]\n" for c, n in rows)

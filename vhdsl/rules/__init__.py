@@ -32,4 +32,6 @@ RULE_MODULES = [
     "motion.layer_limits",
     "style.unused_segment",
     "style.unused_site",
+    "style.unused_allow",
+    "style.unknown_allow",
 ]
