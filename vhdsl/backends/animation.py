@@ -118,14 +118,9 @@ def _local(skeleton, poses: _Poses, times: np.ndarray, joints) -> dict[int, tupl
 
 def _animated_dofs(motion) -> dict[int, list[np.ndarray]]:
     """DOF index -> list of its key-time arrays (s), from the IR's tracks."""
-    out: dict[int, list[np.ndarray]] = {}
-    for track in motion.tracks:
-        for d in np.asarray(track.dofs).tolist():
-            out.setdefault(d, []).append(np.asarray(track.times, dtype=float))
-    for joint in motion.slerp_joints:
-        for d in np.asarray(joint.dofs).tolist():
-            out.setdefault(d, []).append(np.asarray(joint.times, dtype=float))
-    return out
+    from vhdsl.ir.motion import key_times_by_dof
+
+    return key_times_by_dof(motion)
 
 
 def _quaternions(matrices: np.ndarray) -> np.ndarray:

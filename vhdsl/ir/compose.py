@@ -141,14 +141,9 @@ def _trace(motion: MotionIR, t: np.ndarray):
 
 def dof_times(motion: MotionIR) -> dict[int, np.ndarray]:
     """DOF index → the sorted times (s, in [0, duration]) at which it has a key."""
-    out: dict[int, list[np.ndarray]] = {}
-    for track in motion.tracks:
-        for d in np.asarray(track.dofs).tolist():
-            out.setdefault(d, []).append(np.asarray(track.times, dtype=float))
-    for joint in motion.slerp_joints:
-        for d in np.asarray(joint.dofs).tolist():
-            out.setdefault(d, []).append(np.asarray(joint.times, dtype=float))
-    return {d: np.unique(np.concatenate(v)) for d, v in out.items()}
+    from vhdsl.ir.motion import key_times_by_dof
+
+    return {d: np.unique(np.concatenate(v)) for d, v in key_times_by_dof(motion).items()}
 
 
 def _grid(lo: float, hi: float) -> np.ndarray:

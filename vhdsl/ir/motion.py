@@ -272,6 +272,20 @@ def _orthonormal(axes: np.ndarray) -> bool:
     return bool(np.allclose(axes @ axes.T, np.eye(len(axes)), atol=1e-12))
 
 
+
+def key_times_by_dof(motion) -> dict[int, list[np.ndarray]]:
+    """DOF index -> the key-time arrays (s) of every track and slerp joint that moves
+    it, in the IR's order: what the back ends and the motion algebra both read."""
+    out: dict[int, list[np.ndarray]] = {}
+    for track in motion.tracks:
+        for d in np.asarray(track.dofs).tolist():
+            out.setdefault(d, []).append(np.asarray(track.times, dtype=float))
+    for joint in motion.slerp_joints:
+        for d in np.asarray(joint.dofs).tolist():
+            out.setdefault(d, []).append(np.asarray(joint.times, dtype=float))
+    return out
+
+
 def lower_motion(motion: sem.Motion, skeleton: SkeletonIR) -> MotionIR:
     """Lower a checked motion onto its lowered ``skeleton`` (the same skeleton,
     lowered with :func:`~vhdsl.ir.skeleton.lower_skeleton`)."""
