@@ -67,6 +67,9 @@ OTHER_KEYWORDS = (
     "root", "of", "at", "end", "dh", "orient", "dof", "length", "direction", "mass",
     "com", "gyration", "about", "mirror", "table", "profile", "duration", "loop",
     "once", "interpolate", "key", "rate", "channels", "frames",
+    # derived motions and constraints
+    "from", "plant", "pin", "reach", "to", "floor", "weight", "moving", "body", "except",
+    "translation", "chain",
 )
 KEYWORDS = ("use",) + DECLARATION_KEYWORDS + OTHER_KEYWORDS
 INTERPOLATIONS = ("step", "linear", "slerp", "bspline")

@@ -489,6 +489,52 @@ class _Printer:
             self.emit(Line(indent + INDENT, (" " * TABLE_GAP).join(cell.rjust(width) for cell in row)))
         return self.emit(Line(indent, "|}"))
 
+    # ------------------------------------------------------------------ derived motions
+    def print_FromDecl(self, node: ast.FromDecl, indent: int) -> Line:
+        return self.simple(node, indent, f"from {self.motion_source(node.source)}")
+
+    def motion_source(self, source) -> str:
+        return source.name.value
+
+    def print_PlantDecl(self, node: ast.PlantDecl, indent: int) -> Line:
+        return self.simple(node, indent, f"plant {node.target.value} {self.interval(node.interval)}{self.options(node.options)}")
+
+    def print_PinDecl(self, node: ast.PinDecl, indent: int) -> Line:
+        code = f"pin {node.target.value} at {self.point(node.point)} {self.interval(node.interval)}{self.options(node.options)}"
+        return self.simple(node, indent, code)
+
+    def print_ReachDecl(self, node: ast.ReachDecl, indent: int) -> Line:
+        when = f"at {self.expr(node.when.time)}" if isinstance(node.when, ast.AtTime) else self.interval(node.when)
+        code = f"reach {node.target.value} to {self.point(node.point)} {when}"
+        if node.orientation is not None:
+            code += f" orient {self.vector(node.orientation.axis)} {self.expr(node.orientation.angle)}"
+        return self.simple(node, indent, code + self.options(node.options))
+
+    def print_FloorDecl(self, node: ast.FloorDecl, indent: int) -> Line:
+        code = "floor " + ", ".join(t.value for t in node.targets)
+        if node.interval is not None:
+            code += " " + self.interval(node.interval)
+        return self.simple(node, indent, code + self.options(node.options))
+
+    def interval(self, node: ast.Interval) -> str:
+        return f"from {self.expr(node.start)} to {self.expr(node.end)}"
+
+    def point(self, node) -> str:
+        if isinstance(node, ast.Vector):
+            return self.vector(node)
+        return node.anchor.value + (f" + {self.vector(node.offset)}" if node.offset is not None else "")
+
+    def options(self, options) -> str:
+        out = []
+        for option in options:
+            if isinstance(option, ast.WeightOption):
+                out.append(f"weight {self.expr(option.value)}")
+            elif option.kind == "chain":
+                out.append(f"moving chain {option.start.value} to {option.end.value}")
+            else:
+                out.append("moving body" + ("" if option.root_translation else " except root translation"))
+        return "".join(" " + o for o in out)
+
     # ------------------------------------------------------------------ keys
     def key_is_one_line(self, node: ast.KeyDecl) -> bool:
         open_brace = self.find_code(b"{", self.end_of(node.time))

@@ -326,7 +326,113 @@ class FramesDecl(Node):
     values: Any  # np.ndarray, shape (rows, columns)
 
 
-MotionItem = Union[DurationDecl, LoopDecl, InterpolateDecl, KeyDecl, RateDecl, ChannelsDecl, FramesDecl]
+# ----------------------------------------------------------------------------- derived motions
+
+
+class MotionRef(Node):
+    """A motion named as the source of a derived one: ``name`` (this module's or a
+    used module's motion)."""
+
+    name: Ident
+
+
+class FromDecl(Node):
+    """``from SOURCE``: the motion is its source, edited by the constraints around it."""
+
+    source: MotionRef  # the motion algebra widens this to a Union of its expressions
+
+
+# ----------------------------------------------------------------------------- constraints
+
+
+class AtTime(Node):
+    """``at TIME``: a constraint that holds at one instant."""
+
+    time: Expr
+
+
+class Interval(Node):
+    """``from TIME to TIME``: a constraint that holds over a closed interval."""
+
+    start: Expr
+    end: Expr
+
+
+class RelativePoint(Node):
+    """``NAME [+ (x, y, z) m]``: a site's or joint's world position plus a world offset."""
+
+    anchor: Ident
+    offset: Vector | None = None
+
+
+Point = Union[Vector, RelativePoint]
+
+
+class Orientation(Node):
+    """``orient (axis) angle``: the constrained frame's world orientation."""
+
+    axis: Vector
+    angle: Expr
+
+
+class WeightOption(Node):
+    """``weight W``: a plain number > 0, 1 when not given."""
+
+    value: Expr
+
+
+class MovingOption(Node):
+    """``moving body [except root translation]`` (``kind`` "body") or ``moving chain
+    FROM to TO`` (``kind`` "chain", ``start`` the upper joint, ``end`` the lower)."""
+
+    kind: Literal["body", "chain"]
+    root_translation: bool = True
+    start: Ident | None = None
+    end: Ident | None = None
+
+
+ConstraintOption = Union[WeightOption, MovingOption]
+
+
+class PlantDecl(Node):
+    """``plant TARGET from T to T``: the target keeps its position at the start."""
+
+    target: Ident
+    interval: Interval
+    options: list[ConstraintOption]
+
+
+class PinDecl(Node):
+    """``pin TARGET at POINT from T to T``: the target is held at ``point``."""
+
+    target: Ident
+    point: Point
+    interval: Interval
+    options: list[ConstraintOption]
+
+
+class ReachDecl(Node):
+    """``reach TARGET to POINT (at T | from T to T) [orient AXIS ANGLE]``."""
+
+    target: Ident
+    point: Point
+    when: Union[AtTime, Interval]
+    orientation: Orientation | None
+    options: list[ConstraintOption]
+
+
+class FloorDecl(Node):
+    """``floor A, B, ... [from T to T]``: every target keeps y >= 0 (``interval``
+    None: over the whole motion)."""
+
+    targets: list[Ident]
+    interval: Interval | None
+    options: list[ConstraintOption]
+
+
+ConstraintDecl = Union[PlantDecl, PinDecl, ReachDecl, FloorDecl]
+
+MotionItem = Union[DurationDecl, LoopDecl, InterpolateDecl, KeyDecl, RateDecl, ChannelsDecl, FramesDecl, FromDecl, PlantDecl, PinDecl, ReachDecl, FloorDecl]
 
 
 class MotionDecl(Node):

@@ -277,6 +277,67 @@ class _Builder:
             raise _FrameTableError(problem)
         return _make(ast.FramesDecl, span=self._span(meta), values=values)
 
+    # -- derived motions and constraints
+    def from_decl(self, meta, children):
+        return _make(ast.FromDecl, span=self._span(meta), source=children[0])
+
+    def motion_ref(self, meta, children):
+        return _make(ast.MotionRef, span=self._span(meta), name=self._ident(children[0]))
+
+    def at_time(self, meta, children):
+        return _make(ast.AtTime, span=self._span(meta), time=children[0])
+
+    def interval(self, meta, children):
+        start, end = children
+        return _make(ast.Interval, span=self._span(meta), start=start, end=end)
+
+    def relative_point(self, meta, children):
+        anchor, *offset = children
+        return _make(ast.RelativePoint, span=self._span(meta), anchor=self._ident(anchor), offset=offset[0] if offset else None)
+
+    def orientation(self, meta, children):
+        axis, angle = children
+        return _make(ast.Orientation, span=self._span(meta), axis=axis, angle=angle)
+
+    def weight_option(self, meta, children):
+        return _make(ast.WeightOption, span=self._span(meta), value=children[0])
+
+    def moving_option(self, meta, children):
+        (inner,) = children
+        _set(inner, "span", self._span(meta))
+        return inner
+
+    def moving_body(self, meta, children):
+        return _make(ast.MovingOption, span=self._span(meta), kind="body", root_translation=not children, start=None, end=None)
+
+    def root_fixed(self, meta, children):
+        marker = _Seq()  # a span-carrying stand-in: `except root translation` was written
+        marker.start, marker.end = meta.start, meta.end
+        return marker
+
+    def moving_chain(self, meta, children):
+        start, end = children
+        return _make(ast.MovingOption, span=self._span(meta), kind="chain", root_translation=True, start=self._ident(start), end=self._ident(end))
+
+    def plant_decl(self, meta, children):
+        target, interval, *options = children
+        return _make(ast.PlantDecl, span=self._span(meta), target=self._ident(target), interval=interval, options=options)
+
+    def pin_decl(self, meta, children):
+        target, point, interval, *options = children
+        return _make(ast.PinDecl, span=self._span(meta), target=self._ident(target), point=point, interval=interval, options=options)
+
+    def reach_decl(self, meta, children):
+        target, point, when, *rest = children
+        orientation = rest.pop(0) if rest and isinstance(rest[0], ast.Orientation) else None
+        return _make(ast.ReachDecl, span=self._span(meta), target=self._ident(target), point=point, when=when, orientation=orientation, options=rest)
+
+    def floor_decl(self, meta, children):
+        targets = [c for c in children if type(c) is Token]
+        rest = [c for c in children if type(c) is not Token]
+        interval = rest.pop(0) if rest and isinstance(rest[0], ast.Interval) else None
+        return _make(ast.FloorDecl, span=self._span(meta), targets=[self._ident(t) for t in targets], interval=interval, options=rest)
+
     # -- expressions
     def quantity(self, meta, children):
         number = children[0]
