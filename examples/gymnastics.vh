@@ -18,12 +18,14 @@
 // with straight legs is a forward tip of the root (humanoid_root.rx = 40 deg tips the
 // trunk forward) with the hips flexed by the same angle (l_hip.rx = -40 deg), which
 // keeps the thighs vertical; in the squat the hips, knees and ankles flex so that the
-// foot angles add up to zero (-90 + 108 - 18 = 0 deg: feet flat). In both poses the
-// root translation (humanoid_root.ty, .tz) was solved by forward kinematics of the
-// default 1.75 m figure so that the ankles stay where they are in the standing pose
-// (forward bend: the root pivots 5.6 cm below the hips, so the legs shift 3.6 cm
-// forward and 1.3 cm down unless the root moves back; squat: the pelvis goes 39 cm
-// down and 24 cm back). For another height, scale those centimetres by height / 1.75 m.
+// foot angles add up to zero (-90 + 108 - 18 = 0 deg: feet flat). Where the pelvis
+// must go for the ankles to stay put (forward bend: a few cm back and up, because the
+// root pivots below the hips; squat: about 39 cm down and 24 cm back at 1.75 m) is not
+// written in the keys: the `plant` constraints at the end ask for it, and vhc solves it
+// (inverse kinematics at every frame, spread over time by a hierarchical B-spline
+// displacement, docs/ir.md) for whatever `height` the figure has, between the keys as
+// well as at them. `moving root translation` lets only the pelvis's translation make
+// up for it, so the poses keep the angles written here.
 //
 // Sign conventions (stdlib/humanoid.vh): shoulder and hip flexion are NEGATIVE rx,
 // knee flexion POSITIVE rx, ankle dorsiflexion NEGATIVE rx, trunk (vl5) and head
@@ -40,7 +42,7 @@ motion gymnastics of Humanoid {
 
     // standing, arms at the sides
     key 0 s {
-        humanoid_root.rx = 0 deg; humanoid_root.ty = 0 cm; humanoid_root.tz = 0 cm;
+        humanoid_root.rx = 0 deg;
         vl5.rx = 0 deg; vl5.rz = 0 deg; skullbase.rx = 0 deg; skullbase.rz = 0 deg;
         l_shoulder.rx = 0 deg; l_shoulder.rz = 0 deg; r_shoulder.rx = 0 deg; r_shoulder.rz = 0 deg;
         l_hip.rx = 0 deg; l_knee.rx = 0 deg; l_talocrural.rx = 0 deg;
@@ -49,7 +51,7 @@ motion gymnastics of Humanoid {
     // arms raised sideways to just below shoulder height, palms down (85 deg: at 90 deg
     // the shoulder's rx-rz-ry order is in gimbal lock and its angles are not unique)
     key 1 s {
-        humanoid_root.rx = 0 deg; humanoid_root.ty = 0 cm; humanoid_root.tz = 0 cm;
+        humanoid_root.rx = 0 deg;
         vl5.rx = 0 deg; vl5.rz = 0 deg; skullbase.rx = 0 deg; skullbase.rz = 0 deg;
         l_shoulder.rx = 0 deg; l_shoulder.rz = 85 deg; r_shoulder.rx = 0 deg; r_shoulder.rz = 85 deg;
         l_hip.rx = 0 deg; l_knee.rx = 0 deg; l_talocrural.rx = 0 deg;
@@ -57,7 +59,7 @@ motion gymnastics of Humanoid {
     }
     // arms overhead
     key 2 s {
-        humanoid_root.rx = 0 deg; humanoid_root.ty = 0 cm; humanoid_root.tz = 0 cm;
+        humanoid_root.rx = 0 deg;
         vl5.rx = 0 deg; vl5.rz = 0 deg; skullbase.rx = 0 deg; skullbase.rz = 0 deg;
         l_shoulder.rx = 0 deg; l_shoulder.rz = 170 deg; r_shoulder.rx = 0 deg; r_shoulder.rz = 170 deg;
         l_hip.rx = 0 deg; l_knee.rx = 0 deg; l_talocrural.rx = 0 deg;
@@ -66,7 +68,7 @@ motion gymnastics of Humanoid {
     // forward bend, legs straight: pelvis tipped 40 deg (hips flexed to keep the
     //   legs vertical), spine 50 deg, hands hanging toward the floor
     key 3.5 s {
-        humanoid_root.rx = 40 deg; humanoid_root.ty = 1.3 cm; humanoid_root.tz = -3.6 cm;
+        humanoid_root.rx = 40 deg;
         vl5.rx = 50 deg; vl5.rz = 0 deg; skullbase.rx = 0 deg; skullbase.rz = 0 deg;
         l_shoulder.rx = -90 deg; l_shoulder.rz = 0 deg; r_shoulder.rx = -90 deg; r_shoulder.rz = 0 deg;
         l_hip.rx = -40 deg; l_knee.rx = 0 deg; l_talocrural.rx = 0 deg;
@@ -74,7 +76,7 @@ motion gymnastics of Humanoid {
     }
     // upright again, arms sideways (85 deg, as at 1 s)
     key 5 s {
-        humanoid_root.rx = 0 deg; humanoid_root.ty = 0 cm; humanoid_root.tz = 0 cm;
+        humanoid_root.rx = 0 deg;
         vl5.rx = 0 deg; vl5.rz = 0 deg; skullbase.rx = 0 deg; skullbase.rz = 0 deg;
         l_shoulder.rx = 0 deg; l_shoulder.rz = 85 deg; r_shoulder.rx = 0 deg; r_shoulder.rz = 85 deg;
         l_hip.rx = 0 deg; l_knee.rx = 0 deg; l_talocrural.rx = 0 deg;
@@ -82,7 +84,7 @@ motion gymnastics of Humanoid {
     }
     // side bend to the left, right arm over the head
     key 6 s {
-        humanoid_root.rx = 0 deg; humanoid_root.ty = 0 cm; humanoid_root.tz = 0 cm;
+        humanoid_root.rx = 0 deg;
         vl5.rx = 0 deg; vl5.rz = -30 deg; skullbase.rx = 0 deg; skullbase.rz = -10 deg;
         l_shoulder.rx = 0 deg; l_shoulder.rz = 10 deg; r_shoulder.rx = 0 deg; r_shoulder.rz = 160 deg;
         l_hip.rx = 0 deg; l_knee.rx = 0 deg; l_talocrural.rx = 0 deg;
@@ -90,7 +92,7 @@ motion gymnastics of Humanoid {
     }
     // side bend to the right, left arm over the head
     key 7 s {
-        humanoid_root.rx = 0 deg; humanoid_root.ty = 0 cm; humanoid_root.tz = 0 cm;
+        humanoid_root.rx = 0 deg;
         vl5.rx = 0 deg; vl5.rz = 30 deg; skullbase.rx = 0 deg; skullbase.rz = 10 deg;
         l_shoulder.rx = 0 deg; l_shoulder.rz = 160 deg; r_shoulder.rx = 0 deg; r_shoulder.rz = 10 deg;
         l_hip.rx = 0 deg; l_knee.rx = 0 deg; l_talocrural.rx = 0 deg;
@@ -98,7 +100,7 @@ motion gymnastics of Humanoid {
     }
     // upright, arms forward at shoulder height
     key 8 s {
-        humanoid_root.rx = 0 deg; humanoid_root.ty = 0 cm; humanoid_root.tz = 0 cm;
+        humanoid_root.rx = 0 deg;
         vl5.rx = 0 deg; vl5.rz = 0 deg; skullbase.rx = 0 deg; skullbase.rz = 0 deg;
         l_shoulder.rx = -90 deg; l_shoulder.rz = 0 deg; r_shoulder.rx = -90 deg; r_shoulder.rz = 0 deg;
         l_hip.rx = 0 deg; l_knee.rx = 0 deg; l_talocrural.rx = 0 deg;
@@ -107,7 +109,7 @@ motion gymnastics of Humanoid {
     // squat, heels down: hips 90, knees 108, ankles 18 deg dorsiflexion, trunk
     //   leaning 35 deg forward, arms kept horizontal, head up
     key 9 s {
-        humanoid_root.rx = 0 deg; humanoid_root.ty = -39 cm; humanoid_root.tz = -24.1 cm;
+        humanoid_root.rx = 0 deg;
         vl5.rx = 35 deg; vl5.rz = 0 deg; skullbase.rx = -20 deg; skullbase.rz = 0 deg;
         l_shoulder.rx = -125 deg; l_shoulder.rz = 0 deg; r_shoulder.rx = -125 deg; r_shoulder.rz = 0 deg;
         l_hip.rx = -90 deg; l_knee.rx = 108 deg; l_talocrural.rx = -18 deg;
@@ -115,10 +117,14 @@ motion gymnastics of Humanoid {
     }
     // standing, arms at the sides
     key 10 s {
-        humanoid_root.rx = 0 deg; humanoid_root.ty = 0 cm; humanoid_root.tz = 0 cm;
+        humanoid_root.rx = 0 deg;
         vl5.rx = 0 deg; vl5.rz = 0 deg; skullbase.rx = 0 deg; skullbase.rz = 0 deg;
         l_shoulder.rx = 0 deg; l_shoulder.rz = 0 deg; r_shoulder.rx = 0 deg; r_shoulder.rz = 0 deg;
         l_hip.rx = 0 deg; l_knee.rx = 0 deg; l_talocrural.rx = 0 deg;
         r_hip.rx = 0 deg; r_knee.rx = 0 deg; r_talocrural.rx = 0 deg
     }
+
+    // both feet stay where they stand, for the whole routine
+    plant l_talocrural from 0 s to 10 s moving root translation
+    plant r_talocrural from 0 s to 10 s moving root translation
 }

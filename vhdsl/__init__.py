@@ -60,7 +60,12 @@ def load(path, params: dict[str, float] | None = None):
     program, diagnostics, sources = analyze_file(path, params)
     if program is None:
         raise CompileError(diagnostics, sources)
-    return Model(program, diagnostics, sources)
+    model = Model(program, diagnostics, sources)
+    found = model.solve()  # constraints that cannot be met are errors too
+    if any(d.severity.name == "ERROR" for d in found):
+        raise CompileError(list(diagnostics) + found, sources)
+    model.diagnostics.extend(found)
+    return model
 
 
 def __getattr__(name: str):

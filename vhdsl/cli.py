@@ -77,7 +77,12 @@ def analyze_path(path: str, params):
     if not Path(path).is_file():
         why = "is a folder" if Path(path).is_dir() else "does not exist"
         return None, [diagnostic("VH901", f"cannot read `{path}`: it {why}", None)], {}
-    return analyze_file(path, params)
+    program, diagnostics, sources = analyze_file(path, params)
+    if program is not None and any(m.source is not None or m.constraints for m in program.motions.values()):
+        from vhdsl.ir.model import solve_diagnostics
+
+        diagnostics = solve_diagnostics(program, diagnostics)
+    return program, diagnostics, sources
 
 
 def load_model(path: str, params, fmt: str = "text"):
@@ -94,9 +99,9 @@ def load_model(path: str, params, fmt: str = "text"):
         return None, status
     if diagnostics:
         print_diagnostics(diagnostics, sources, fmt)
-    from vhdsl.ir.model import Model
+    from vhdsl.ir.model import solved_model
 
-    return Model(program, diagnostics, sources), EXIT_OK
+    return solved_model(program, diagnostics, sources), EXIT_OK
 
 
 def read_source(path: str):

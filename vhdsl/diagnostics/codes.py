@@ -73,6 +73,42 @@ _TABLE = [
     Code("VH407", "motion.frame-shape", E, "a frame row with the wrong number of values"),
     Code("VH408", "motion.incomplete-frames", E, "frames without a rate or without channels"),
     Code("VH409", "motion.empty", E, "a motion with no keys and no frames"),
+    # -- derived motions and constraints (issue11: VH430-VH449)
+    Code("VH430", "motion.derived-timing", E, "a derived motion that sets its own keys, frames or timing",
+         "## What it does\nReports keys, frames, `duration`, `loop`/`once` or `interpolate` in a motion that says `from NAME`.\n"
+         "## Why\nA derived motion is its source edited by constraints: its keys and timing are the source's, and a second set would contradict them.\n"
+         "## Example\n```vh\nmotion short_walk of Humanoid {\n    from walk\n    duration 2 s\n}\n```\n"
+         "## Fix\nRemove the setting, or change the source motion. A derived motion holds `from`, constraints and optionally `rate` (the rate it is solved at)."),
+    Code("VH431", "motion.derived-skeleton", E, "a derived motion bound to another skeleton than its source",
+         "## What it does\nReports `from NAME` where the source moves a different skeleton.\n"
+         "## Why\nThe constraints edit the source's DOFs; another skeleton has other DOFs.\n"
+         "## Example\n```vh\nmotion m of Arm { from walk }   // walk moves Humanoid\n```\n"
+         "## Fix\nBind the derived motion to the source's skeleton (retarget to another height with `--param height=...`)."),
+    Code("VH432", "motion.derived-cycle", E, "derived motions that derive from each other",
+         "## What it does\nReports a chain of `from` that comes back to where it started.\n"
+         "## Why\nNone of the motions in the cycle has keys to start from.\n"
+         "## Example\n```vh\nmotion a of Humanoid { from b }\nmotion b of Humanoid { from a }\n```\n"
+         "## Fix\nDerive one of them from a keyed or dense motion."),
+    Code("VH433", "constraint.time", E, "a constraint's time outside the motion, or an interval that ends before it starts",
+         "## What it does\nReports a time of `at`/`from ... to ...` outside [0, duration], or `from B to A` with A < B.\n"
+         "## Why\nThe constraint would hold at no frame of the motion.\n"
+         "## Example\n```vh\nplant l_talocrural from 2 s to 1 s\n```\n"
+         "## Fix\nGive times inside the motion, earlier first."),
+    Code("VH434", "constraint.no-dofs", E, "a constraint that no allowed DOF can move",
+         "## What it does\nReports a constraint whose `moving chain` does not lead to the target, whose chain's joints declare no DOF, or a chain whose first joint is not above its last.\n"
+         "## Why\nThe solver could not move the target at all: the result would silently ignore the constraint.\n"
+         "## Example\n```vh\nreach l_hand_tip to (0.3, 1.2, 0.3) m at 1 s moving chain r_shoulder to r_elbow\n```\n"
+         "## Fix\nName a chain that ends at the target's joint (or above it) and has DOFs, or let the whole body move (`moving body`)."),
+    Code("VH435", "constraint.unreachable", E, "a constraint the solver cannot meet within its tolerance",
+         "## What it does\nReports a constraint that still misses its goal after the solver has used every allowed DOF within its limits; the message says by how much and at which time.\n"
+         "## Why\nA partial result would look right and be wrong; vhc never writes one.\n"
+         "## Example\n```vh\nreach l_hand_tip to (0, 3, 0) m at 1 s   // 3 m up: out of reach\n```\n"
+         "## Fix\nMove the goal within reach, let more joints move, or widen limits that are too tight."),
+    Code("VH436", "constraint.conflict", E, "constraints that cannot hold together",
+         "## What it does\nReports two constraints that ask for different things of one target at one time, or that the solver cannot meet together although each could be met alone.\n"
+         "## Why\nThe solver would trade one against the other and meet neither.\n"
+         "## Example\n```vh\npin l_talocrural at (0.1, 0.08, 0) m from 0 s to 2 s\npin l_talocrural at (0.1, 0.08, 0.5) m from 1 s to 3 s\n```\n"
+         "## Fix\nMake the intervals disjoint, or give the goals that can both hold."),
     # -- formats in and out
     Code("VH720", "formats.inertia-raised", W, "principal moments of inertia raised so that MuJoCo accepts them"),
     # -- import of H-Anim X3D (VH630-VH659)

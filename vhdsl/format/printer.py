@@ -529,6 +529,8 @@ class _Printer:
         for option in options:
             if isinstance(option, ast.WeightOption):
                 out.append(f"weight {self.expr(option.value)}")
+            elif option.kind == "root":
+                out.append("moving root translation")
             elif option.kind == "chain":
                 out.append(f"moving chain {option.start.value} to {option.end.value}")
             else:

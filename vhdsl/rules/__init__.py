@@ -26,6 +26,7 @@ RULE_MODULES = [
     "kinematics.profile",
     "kinematics.hanim_names",
     "motion.angular_speed",
+    "motion.limits_between_keys",
     "style.unused_segment",
     "style.unused_site",
 ]

@@ -77,6 +77,10 @@ def lint_file(path: str, config: Config, rules=None) -> tuple[list[Diagnostic], 
     rules = rules if rules is not None else [r() for r in all_rules() if config.enabled(r.code)]
     program, diagnostics, sources = analyze(path)
     diagnostics = list(diagnostics)
+    if program is not None and any(m.source is not None or m.constraints for m in program.motions.values()):
+        from vhdsl.ir.model import solve_diagnostics
+
+        diagnostics = solve_diagnostics(program, diagnostics)
     if program is not None:
         ctx = Context(program, sources, config, path)
         for rule in rules:

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from vhdsl.diagnostics import Diagnostic, Label, diagnostic
 from vhdsl.semantic.model import Motion, Program, Skeleton
-from vhdsl.semantic.motion import build_motion
+from vhdsl.semantic.motion import build_motion, derived_from
 from vhdsl.diagnostics.suggest import did_you_mean
 from vhdsl.semantic.skeleton import build_skeleton
 from vhdsl.source import SourceFile, Span
@@ -116,12 +116,15 @@ class Loader:
         loaded = LoadedModule(resolved, source, module, ok=module is not None)
         if module is not None:
             visible: dict[str, tuple[Skeleton, Span | None]] = {}
+            used_motions: dict = {}
             for item in module.items:
                 if isinstance(item, ast.UseDecl):
                     used = self.use(item, resolved, source)
                     if used is None:
                         loaded.ok = False
                         continue
+                    for name, motion in used.motions.items():
+                        used_motions.setdefault(name, motion)
                     for name, skeleton in used.skeletons.items():
                         if name in visible and visible[name][0] is not skeleton:
                             self.report(
@@ -158,7 +161,7 @@ class Loader:
                     else:
                         loaded.ok = False
             scope = {name: s for name, (s, _) in visible.items()} | loaded.skeletons
-            for item in module.items:
+            for item in self._motion_order(module, loaded):
                 if isinstance(item, ast.MotionDecl):
                     name = item.name.value
                     if name in loaded.motions:
@@ -173,12 +176,51 @@ class Loader:
                         continue
                     if item.skeleton.value in visible_failed(module, loaded, visible):
                         continue
-                    motion = build_motion(item, scope, source, self.report)
+                    motion = build_motion(item, scope, source, self.report, used_motions | loaded.motions)
                     if motion is not None:
                         loaded.motions[name] = motion
+            # Keep the motions in source order (derived ones were built after their sources).
+            order = [i.name.value for i in module.items if isinstance(i, ast.MotionDecl)]
+            loaded.motions = {n: loaded.motions[n] for n in order if n in loaded.motions}
         self.loading.pop()
         self.loaded[resolved] = loaded
         return loaded
+
+    def _motion_order(self, module: ast.Module, loaded: LoadedModule) -> list[ast.MotionDecl]:
+        """This module's motions in an order where each derived motion comes after the
+        local motion it derives from; a cycle of `from` is VH432 (and its motions are
+        left out)."""
+        decls = [i for i in module.items if isinstance(i, ast.MotionDecl)]
+        local = {d.name.value: d for d in decls}
+        done: list[ast.MotionDecl] = []
+        placed: set[str] = set()
+        pending = list(decls)
+        while pending:
+            progress = False
+            for decl in list(pending):
+                parent = derived_from(decl)
+                if parent is None or parent not in local or parent in placed:
+                    done.append(decl)
+                    placed.add(decl.name.value)
+                    pending.remove(decl)
+                    progress = True
+            if not progress:
+                for decl in pending:
+                    cycle = [decl.name.value]
+                    parent = derived_from(decl)
+                    while parent in local and parent not in cycle:
+                        cycle.append(parent)
+                        parent = derived_from(local[parent])
+                    self.report(
+                        diagnostic(
+                            "VH432",
+                            "motions derive from each other: " + " → ".join(cycle + [cycle[0]]),
+                            decl.name.span,
+                            help="derive one of them from a keyed or dense motion",
+                        )
+                    )
+                break
+        return done
 
     def use(self, decl: ast.UseDecl, importer: Path, source: SourceFile) -> LoadedModule | None:
         if decl.path is not None:

@@ -145,13 +145,51 @@ class Key:
 
 
 @dataclass
+class Constraint:
+    """One checked constraint of a motion (SI units, times in seconds).
+
+    ``kind`` "plant" | "pin" | "reach" | "floor"; ``target`` the site or joint it
+    holds, ``target_kind`` "site" | "joint"; it holds over [``start``, ``end``] (equal
+    for `at`). The goal point is ``point`` (3,) in the world, or ``anchor`` (a site or
+    joint, ``anchor_kind``) plus the world offset ``point``; a plant's point is None
+    (where the target is at ``start``). ``orientation`` (3, 3) the target frame's
+    world rotation, or None. ``weight`` > 0. The DOFs that may move: ``moving`` "body"
+    (every DOF above the target, the root's translation only if ``root_translation``)
+    or "chains" (the joints of each (upper, lower) pair in ``chains``, plus the root's
+    translation if ``root_translation``). ``span`` the statement, ``target_span`` the
+    name."""
+
+    kind: str
+    target: str
+    target_kind: str
+    start: float
+    end: float
+    span: Span
+    target_span: Span
+    point: np.ndarray | None = None
+    anchor: str | None = None
+    anchor_kind: str | None = None
+    orientation: np.ndarray | None = None
+    weight: float = 1.0
+    moving: str = "body"
+    root_translation: bool = True
+    chains: list = field(default_factory=list)
+    moving_span: Span | None = None
+
+
+@dataclass
 class Motion:
     """A checked motion bound to ``skeleton``.
 
     Exactly one of the two forms is set: ``keys`` (sorted by time, inside
     [0, duration]) or ``frames`` ((N, C) SI values, one column per ``channels`` entry,
     sampled at ``rate`` Hz). ``duration`` is in seconds; ``loop`` True repeats the
-    cycle; ``interpolation`` is "step" | "linear" | "slerp" | "bspline"."""
+    cycle; ``interpolation`` is "step" | "linear" | "slerp" | "bspline".
+
+    A derived motion (``from NAME``) has ``source`` set (and neither keys nor frames):
+    it is its source, on the same skeleton, with the same duration, loop and
+    interpolation. Any motion may carry ``constraints``, which the IR solves
+    (:mod:`vhdsl.ir.displacement`) at ``solve_rate`` Hz (None: the default)."""
 
     name: str
     skeleton: Skeleton
@@ -165,6 +203,10 @@ class Motion:
     channels: list[str] | None = None
     frames: np.ndarray | None = None
     frames_span: Span | None = None
+    source: "Motion | None" = None
+    source_span: Span | None = None
+    constraints: list[Constraint] = field(default_factory=list)
+    solve_rate: float | None = None
 
 
 @dataclass

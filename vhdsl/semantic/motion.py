@@ -15,6 +15,7 @@ import numpy as np
 
 from vhdsl.diagnostics import Label, diagnostic
 from vhdsl.semantic import units
+from vhdsl.semantic.constraints import CONSTRAINT_NODES, build_constraints
 from vhdsl.semantic.model import Key, Motion, Skeleton
 from vhdsl.diagnostics.suggest import did_you_mean
 from vhdsl.semantic.units import ANGLE, CYCLE, FREQUENCY, LENGTH, TIME, EvalError, Scope
@@ -33,11 +34,12 @@ def _limits_text(lo: float, hi: float, kind: str) -> str:
 
 
 class MotionBuilder:
-    def __init__(self, decl: ast.MotionDecl, skeletons: dict[str, Skeleton], source: SourceFile, report):
+    def __init__(self, decl: ast.MotionDecl, skeletons: dict[str, Skeleton], source: SourceFile, report, motions=None):
         self.decl = decl
         self.skeletons = skeletons
         self.source = source
         self.report = report
+        self.motions: dict[str, Motion] = motions or {}
 
     def _eval(self, fn, *args, default=None):
         return units.or_report(self.report, fn, *args, default=default)
@@ -70,6 +72,13 @@ class MotionBuilder:
         return dof
 
     def build(self) -> Motion | None:
+        constraints = [item for item in self.decl.items if isinstance(item, CONSTRAINT_NODES)]
+        motion, scope = self._build()
+        if motion is not None and constraints:
+            motion.constraints = build_constraints(motion, constraints, scope, self.report)
+        return motion
+
+    def _build(self) -> tuple[Motion | None, Scope | None]:
         decl = self.decl
         skeleton = self.skeletons.get(decl.skeleton.value)
         if skeleton is None:
@@ -82,16 +91,18 @@ class MotionBuilder:
                     or "declare it, or `use` the module that does (e.g. `use humanoid`)",
                 )
             )
-            return None
+            return None, None
         # Motion values may use the bound skeleton's parameters (`-0.02 H`, `0.1 * height`).
         scope = Scope({name: units.Value(value, skeleton.param_kinds[name]) for name, value in skeleton.params.items()})
         settings: dict[type, ast.Node] = {}
         keys: list[ast.KeyDecl] = []
         for item in decl.items:
+            if isinstance(item, CONSTRAINT_NODES):
+                continue
             if isinstance(item, ast.KeyDecl):
                 keys.append(item)
             elif type(item) in settings:
-                keyword = type(item).__name__.removesuffix("Decl").lower()
+                keyword = _KEYWORDS.get(type(item), type(item).__name__.removesuffix("Decl").lower())
                 self.report(
                     diagnostic(
                         "VH106",
@@ -103,6 +114,8 @@ class MotionBuilder:
                 )
             else:
                 settings[type(item)] = item
+        if ast.FromDecl in settings:
+            return self._derived(settings, keys, scope), scope
         duration = None
         if ast.DurationDecl in settings:
             node = settings[ast.DurationDecl].value
@@ -125,20 +138,76 @@ class MotionBuilder:
                     help="split it into two motions",
                 )
             )
-            return None
+            return None, scope
         if dense:
-            return self._frames(motion, settings, scope, duration)
+            return self._frames(motion, settings, scope, duration), scope
         if not keys:
             self.report(
                 diagnostic(
                     "VH409",
                     f"motion `{decl.name.value}` has no keys and no frames",
                     decl.name.span,
-                    help="add keys, e.g. `key 0 s { joint.rx = 0 deg }`",
+                    help="add keys, e.g. `key 0 s { joint.rx = 0 deg }`, or derive it: `from walk`",
+                )
+            )
+            return None, scope
+        return self._keys(motion, keys, scope, duration, settings.get(ast.DurationDecl)), scope
+
+    # ------------------------------------------------------------------ derived
+    def _derived(self, settings, keys, scope: Scope) -> Motion | None:
+        """``from NAME``: the source's timing on the same skeleton (constraints are
+        added by :meth:`build`); a ``rate`` sets the rate the constraints are solved at."""
+        decl = self.decl
+        from_decl: ast.FromDecl = settings[ast.FromDecl]
+        ref = from_decl.source
+        own = [settings[t] for t in (ast.DurationDecl, ast.LoopDecl, ast.InterpolateDecl, ast.ChannelsDecl, ast.FramesDecl) if t in settings]
+        if keys or own:
+            first = keys[0] if keys else own[0]
+            self.report(
+                diagnostic(
+                    "VH430",
+                    f"motion `{decl.name.value}` is derived from `{ref.name.value}`, so it takes its keys and timing from there",
+                    first.span,
+                    labels=[Label(from_decl.span, "derived here")],
+                    help="remove this, or edit the source motion; a derived motion holds only `from`, constraints and `rate`",
                 )
             )
             return None
-        return self._keys(motion, keys, scope, duration, settings.get(ast.DurationDecl))
+        source = self.motions.get(ref.name.value)
+        if source is None:
+            self.report(
+                diagnostic(
+                    "VH101",
+                    f"unknown motion `{ref.name.value}`",
+                    ref.name.span,
+                    help=did_you_mean(ref.name.value, self.motions)
+                    or "derive from a motion of this module or of a used one (`use` its module)",
+                )
+            )
+            return None
+        skeleton = self.skeletons[decl.skeleton.value]
+        if source.skeleton is not skeleton:
+            self.report(
+                diagnostic(
+                    "VH431",
+                    f"`{ref.name.value}` moves skeleton `{source.skeleton.name}`, not `{skeleton.name}`",
+                    ref.name.span,
+                    labels=[Label(decl.skeleton.span, f"`{decl.name.value}` is bound to `{skeleton.name}`")],
+                    help=f"bind the derived motion to `{source.skeleton.name}`",
+                )
+            )
+            return None
+        motion = Motion(decl.name.value, skeleton, source.duration, source.loop, source.interpolation, decl.span, decl.name.span)
+        motion.source = source
+        motion.source_span = ref.span
+        if ast.RateDecl in settings:
+            node = settings[ast.RateDecl].value
+            rate = self._eval(units.expect, node, scope, FREQUENCY, "the solving rate")
+            if rate is not None and not rate > 0:
+                self.report(diagnostic("VH112", "the rate must be positive", node.span, help="constraints are solved at a positive rate, e.g. `rate 120 Hz`"))
+                return None
+            motion.solve_rate = rate
+        return motion
 
     # ------------------------------------------------------------------ keys
     def _keys(self, motion: Motion, decls: list[ast.KeyDecl], scope: Scope, duration, duration_decl) -> Motion | None:
@@ -409,5 +478,18 @@ class MotionBuilder:
         return decl.span
 
 
-def build_motion(decl: ast.MotionDecl, skeletons: dict[str, Skeleton], source: SourceFile, report) -> Motion | None:
-    return MotionBuilder(decl, skeletons, source, report).build()
+def build_motion(decl: ast.MotionDecl, skeletons: dict[str, Skeleton], source: SourceFile, report, motions=None) -> Motion | None:
+    """The checked motion of ``decl``; ``motions`` are the motions a derived motion may
+    name (this module's built so far and the used modules')."""
+    return MotionBuilder(decl, skeletons, source, report, motions).build()
+
+
+def derived_from(decl: ast.MotionDecl) -> str | None:
+    """The name a motion declaration derives from (``from NAME``), or None."""
+    for item in decl.items:
+        if isinstance(item, ast.FromDecl):
+            return item.source.name.value
+    return None
+
+
+_KEYWORDS = {ast.FromDecl: "from"}

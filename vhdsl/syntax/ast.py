@@ -382,10 +382,11 @@ class WeightOption(Node):
 
 
 class MovingOption(Node):
-    """``moving body [except root translation]`` (``kind`` "body") or ``moving chain
-    FROM to TO`` (``kind`` "chain", ``start`` the upper joint, ``end`` the lower)."""
+    """``moving body [except root translation]`` (``kind`` "body"), ``moving chain
+    FROM to TO`` (``kind`` "chain", ``start`` the upper joint, ``end`` the lower) or
+    ``moving root translation`` (``kind`` "root")."""
 
-    kind: Literal["body", "chain"]
+    kind: Literal["body", "chain", "root"]
     root_translation: bool = True
     start: Ident | None = None
     end: Ident | None = None

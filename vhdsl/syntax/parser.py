@@ -315,6 +315,9 @@ class _Builder:
         marker.start, marker.end = meta.start, meta.end
         return marker
 
+    def moving_root(self, meta, children):
+        return _make(ast.MovingOption, span=self._span(meta), kind="root", root_translation=True, start=None, end=None)
+
     def moving_chain(self, meta, children):
         start, end = children
         return _make(ast.MovingOption, span=self._span(meta), kind="chain", root_translation=True, start=self._ident(start), end=self._ident(end))

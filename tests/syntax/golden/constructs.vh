@@ -56,7 +56,7 @@ motion reach of Arm {
 motion edited of Arm {
   from reach
   plant l_wrist_site from 0 % to 40 % weight 2
-  pin l_elbow at (0.1, 1.2, 0.2) m from 1 s to 2 s moving chain l_clavicle to l_elbow
+  pin l_elbow at (0.1, 1.2, 0.2) m from 1 s to 2 s moving chain l_clavicle to l_elbow moving root translation
   reach l_wrist_site to l_clavicle + (0, -0.1, 30 cm) at 0.5 s orient (0, 1, 0) 90 deg moving body except root translation
   reach l_wrist_site to l_tool from 0.2 s to 0.3 s;
   floor l_wrist_site, l_elbow

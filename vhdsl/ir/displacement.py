@@ -1,0 +1,391 @@
+"""Constrained motions: the hierarchical displacement map of Lee & Shin (1999).
+
+The seed's §3: a motion m(t) is edited into m_g(t) = m(t) ⊕ ω(t) that meets the
+constraints C, where the displacement ω is a multi-level cubic B-spline, refined level
+by level until C holds. Here:
+
+1. The motion is evaluated on a grid of frames at ``rate`` Hz (default
+   :data:`DEFAULT_RATE`); a constraint acts at the grid frames that cover its time or
+   interval (widened outwards to whole frames, so it also holds between them).
+2. Level l has uniform knots spaced h_l = duration / (4 · 2^l) (periodic for a loop).
+   At every frame that carries a constraint, or where the current motion leaves a DOF's
+   limits, the IK solver (:mod:`vhdsl.ir.ik`: damped least squares on the whole tree,
+   limits as box constraints, started from the current pose — the previous level's
+   result, so each level is warm-started) finds the pose that meets the constraints;
+   the difference from the current pose is fitted, in the least-squares sense, by the
+   level's B-spline and added to ω.
+3. Refinement stops when every constraint holds within :data:`SOLVE_TOLERANCE` at every
+   frame and no DOF leaves its limits, at the latest at the level whose knot spacing
+   reaches the frame spacing (plus :data:`EXTRA_PASSES` passes at that level).
+
+⊖ / ⊕: a DOF of this language is a rotation about one fixed axis (or a translation
+along one), so its unit quaternion is (cos q/2, sin q/2 · a) and the log of the
+relative rotation q_new ⊖ q_old is (q_new − q_old)/2 · a: the displacement of a rotation
+DOF in the quaternion log is its angle difference, and ⊕ adds it back. Translations are
+displaced directly. ω is a cubic B-spline, so m ⊕ ω is C² wherever m is.
+
+The result is a :class:`DisplacedMotionIR`, a :class:`~vhdsl.ir.motion.MotionIR` that
+samples as m(t) ⊕ ω(t) (within the limits: a value is never outside them) and exposes
+the grid as one track, so every back end and command takes it like any other motion.
+Constraints that cannot be met become diagnostics (VH435 unreachable, VH436 conflict):
+never a silent partial result.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vhdsl.diagnostics import Label, diagnostic
+from vhdsl.ir import sampling
+from vhdsl.ir.ik import Solver, Task
+from vhdsl.ir.motion import MotionIR, Track
+
+DEFAULT_RATE = 120.0  # Hz: the grid the constraints are solved on
+SOLVE_TOLERANCE = 1e-5  # m (rad for orientations) at the grid frames
+REPORT_TOLERANCE = 1e-4  # m: a constraint missed by more than this is an error
+COARSE_INTERVALS = 4  # knot intervals of the first level
+EXTRA_PASSES = 3  # more passes at the finest level before giving up
+LIMIT_SLACK = 1e-9  # rad or m
+
+
+# ---------------------------------------------------------------------------- B-splines
+
+
+def _basis(t: np.ndarray, h: float, count: int, periodic: bool):
+    """Uniform cubic B-spline basis at ``t``: (indices (N, 4), weights (N, 4)) into
+    ``count`` control points; interval i uses control points i .. i+3 (mod count when
+    periodic)."""
+    x = np.asarray(t, dtype=float) / h
+    intervals = count if periodic else count - 3
+    i = np.floor(x).astype(np.int64)
+    if periodic:
+        u = x - i
+        i = np.mod(i, intervals)
+    else:
+        i = np.clip(i, 0, intervals - 1)
+        u = x - i
+    u2, u3 = u * u, u * u * u
+    weights = np.stack([(1 - u) ** 3, 3 * u3 - 6 * u2 + 4, -3 * u3 + 3 * u2 + 3 * u + 1, u3], axis=1) / 6.0
+    index = i[:, None] + np.arange(4)[None, :]
+    if periodic:
+        index = np.mod(index, count)
+    return index, weights
+
+
+@dataclass(frozen=True)
+class Level:
+    """One level of the displacement: knot spacing ``h`` s and ``control`` (C, D)."""
+
+    h: float
+    control: np.ndarray
+    periodic: bool
+
+    def __call__(self, t: np.ndarray) -> np.ndarray:
+        index, weights = _basis(t, self.h, len(self.control), self.periodic)
+        return np.einsum("nk,nkd->nd", weights, self.control[index])
+
+
+def fit_level(t: np.ndarray, values: np.ndarray, h: float, duration: float, periodic: bool, ridge: float = 1e-9) -> Level:
+    """The least-squares cubic B-spline with knot spacing ``h`` through ``values``
+    (F, D) at times ``t`` (F,); control points without data are held near 0 by a
+    small ridge (so the level adds nothing where nothing is asked)."""
+    intervals = max(1, int(round(duration / h)))
+    count = intervals if periodic else intervals + 3
+    index, weights = _basis(t, h, count, periodic)
+    A = np.zeros((len(t), count))
+    np.add.at(A, (np.repeat(np.arange(len(t)), 4), index.ravel()), weights.ravel())
+    normal = A.T @ A
+    normal[np.diag_indices(count)] += ridge * max(1.0, float(normal.diagonal().max()))
+    control = np.linalg.solve(normal, A.T @ values)
+    return Level(h, control, periodic)
+
+
+@dataclass(frozen=True)
+class Displacement:
+    """ω(t): the sum of its levels, (N, D) at times already folded into the motion."""
+
+    levels: tuple[Level, ...]
+    n_dofs: int
+
+    def __call__(self, t: np.ndarray) -> np.ndarray:
+        out = np.zeros((len(t), self.n_dofs))
+        for level in self.levels:
+            out += level(t)
+        return out
+
+
+# ---------------------------------------------------------------------------- the motion
+
+
+@dataclass(frozen=True, eq=False)
+class DisplacedMotionIR(MotionIR):
+    """``base`` ⊕ ``displacement``, clipped into the limits (see the module docstring).
+    ``rate`` is the solving grid's rate; ``constraints`` the checked constraints; the
+    single track holds the grid frames (what the back ends key on)."""
+
+    base: MotionIR | None = None
+    displacement: Displacement | None = None
+    constraints: tuple = field(default=())
+
+    problem: object = None
+
+    def values_at(self, t: np.ndarray) -> np.ndarray:
+        t = np.asarray(t, dtype=float).ravel()
+        folded = sampling.motion_time(t, self.duration, self.loop)
+        values = self.base.values_at(t) + self.displacement(folded)
+        limits = self.skeleton.dof_limits
+        values = np.clip(values, limits[:, 0], limits[:, 1])
+        if self.problem is not None and len(t):
+            values = self.problem.finish(folded, values)
+        return values
+
+    def key_times(self) -> np.ndarray:
+        return self.tracks[0].times if self.tracks else np.zeros(1)
+
+
+# ---------------------------------------------------------------------------- solving
+
+
+class _Problem:
+    """The constraints of one motion as IK tasks on its grid."""
+
+    def __init__(self, base: MotionIR, constraints, rate: float):
+        self.base = base
+        self.skeleton = sk = base.skeleton
+        self.constraints = list(constraints)
+        self.duration = base.duration
+        self.loop = base.loop
+        count = max(1, int(round(self.duration * rate)))
+        self.rate = count / self.duration if self.duration > 0 else rate
+        self.times = np.arange(count + (0 if self.loop else 1)) / self.rate
+        self.solver = Solver(sk)
+        self.tasks = [self._task(c) for c in self.constraints]
+
+    def _point(self, name: str, kind: str) -> tuple[int, np.ndarray]:
+        sk = self.skeleton
+        if kind == "site":
+            i = sk.site_names.index(name)
+            return int(sk.site_joint[i]), np.array(sk.site_offsets[i], dtype=float)
+        return sk.joint_index(name), np.zeros(3)
+
+    def _allowed(self, c) -> np.ndarray:
+        """The DOFs constraint ``c`` may move (see Constraint.moving)."""
+        sk = self.skeleton
+        ancestor = self.solver.ancestor
+        allowed = np.zeros(len(sk.dofs), dtype=bool)
+        joint, _ = self._point(c.target, c.target_kind)
+        everything = range(len(sk.joints))
+        if c.moving == "chains":
+            joints = set()
+            for upper, lower in c.chains:
+                top, bottom = sk.joint_index(upper), sk.joint_index(lower)
+                joints.update(j for j in everything if ancestor[bottom, j] and ancestor[j, top])
+        else:
+            joints = {j for j in everything if ancestor[joint, j]}
+            if c.anchor is not None:
+                anchor, _ = self._point(c.anchor, c.anchor_kind)
+                joints.update(j for j in everything if ancestor[anchor, j])
+        for j in joints:
+            for d in sk.joints[j].dofs:
+                if sk.joints[j].parent < 0 and sk.dof_kind[d] == "translation" and not (c.moving == "body" and c.root_translation):
+                    continue
+                allowed[d] = True
+        if c.root_translation:
+            for d in sk.joints[0].dofs:
+                if sk.dof_kind[d] == "translation":
+                    allowed[d] = True
+        return allowed
+
+    def frames(self, start: float, end: float) -> np.ndarray:
+        """Grid frames covering [start, end], widened outwards to whole frames."""
+        lo = np.floor(start * self.rate + 1e-9) / self.rate
+        hi = np.ceil(end * self.rate - 1e-9) / self.rate
+        active = (self.times >= lo - 1e-9) & (self.times <= hi + 1e-9)
+        if self.loop and hi >= self.duration - 1e-9:
+            active |= self.times <= (hi - self.duration) + 1e-9
+        return active
+
+    def _task(self, c) -> Task:
+        n = len(self.times)
+        joint, offset = self._point(c.target, c.target_kind)
+        active = self.frames(c.start, c.end)
+        weight = np.where(active, c.weight, 0.0)
+        anchor = None
+        if c.kind == "plant":
+            q = self.base.values_at(np.array([c.start]))
+            fk = self.skeleton.forward(q)
+            goal = fk.positions[0, joint] + fk.rotations[0, joint] @ offset
+        elif c.kind == "floor":
+            goal = np.zeros(3)
+        else:
+            goal = np.array(c.point, dtype=float)
+            if c.anchor is not None:
+                anchor = self._point(c.anchor, c.anchor_kind)
+        orientation = None
+        if c.orientation is not None:
+            orientation = np.broadcast_to(np.asarray(c.orientation, dtype=float), (n, 3, 3))
+        return Task(joint, offset, np.broadcast_to(goal, (n, 3)).copy(), weight, self._allowed(c), anchor, orientation, c.kind == "floor")
+
+    def tasks_at(self, t: np.ndarray) -> list[Task]:
+        """The tasks at any (folded) times ``t``: a constraint acts where the grid
+        frames that carry it do (its interval widened to whole frames)."""
+        index = np.clip(np.round(t * self.rate).astype(np.int64), 0, len(self.times) - 1)
+        if self.loop:
+            index = np.mod(np.round(t * self.rate).astype(np.int64), len(self.times))
+        out = []
+        for task in self.tasks:
+            lo_hi = task.weight > 0
+            # Inside the widened interval: both neighbouring grid frames carry it.
+            below = np.clip(np.floor(t * self.rate + 1e-9).astype(np.int64), 0, len(self.times) - 1)
+            above = np.clip(np.ceil(t * self.rate - 1e-9).astype(np.int64), 0, len(self.times) - 1)
+            if self.loop:
+                below, above = np.mod(below, len(self.times)), np.mod(above, len(self.times))
+            active = lo_hi[below] & lo_hi[above]
+            weight = np.where(active, task.weight[index], 0.0)
+            orientation = None if task.orientation is None else task.orientation[index]
+            out.append(Task(task.joint, task.offset, task.goal[index], weight, task.allowed, task.anchor, orientation, task.floor))
+        return out
+
+    def finish(self, t: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """The last step at the sampled times: a few Gauss–Newton steps from m ⊕ ω
+        (already within SOLVE_TOLERANCE at the grid frames) where a constraint acts.
+        Between grid frames this removes what a C² displacement cannot follow where the
+        original motion itself is not smooth (slerp or linear keys); it converges to
+        1e-12 m, so that finite differences of the result stay smooth."""
+        tasks = self.tasks_at(t)
+        rows = np.zeros(len(t), dtype=bool)
+        for task in tasks:
+            rows |= task.weight > 0
+        if not rows.any():
+            return q
+        rows = np.flatnonzero(rows)
+        result = self.solver.solve(q[rows], [_rows(task, rows) for task in tasks], iterations=8, tolerance=1e-12)
+        out = q.copy()
+        out[rows] = result.q
+        return out
+
+    def errors(self, q: np.ndarray, rows: np.ndarray | None = None):
+        """(position error (F, T), orientation error (F, T)) of the tasks at ``q``."""
+        tasks = self.tasks if rows is None else [_rows(t, rows) for t in self.tasks]
+        result = self.solver.solve(q, tasks, iterations=0)
+        return result.position_error, result.orientation_error
+
+
+def _rows(task: Task, rows) -> Task:
+    from vhdsl.ir.ik import _slice
+
+    return _slice(task, rows)
+
+
+def solve(base: MotionIR, constraints, name: str, span, rate: float | None = None):
+    """Edit ``base`` to meet ``constraints`` (checked :class:`~vhdsl.semantic.model.
+    Constraint` objects). Returns (DisplacedMotionIR, diagnostics); with an error in
+    the diagnostics the motion must not be used."""
+    problem = _Problem(base, constraints, float(rate or DEFAULT_RATE))
+    sk = problem.skeleton
+    lo, hi = sk.dof_limits[:, 0], sk.dof_limits[:, 1]
+    times = problem.times
+    q_base = base.values_at(times)
+    D = len(sk.dofs)
+    levels: list[Level] = []
+    displacement = Displacement((), D)
+    constrained = np.zeros(len(times), dtype=bool)
+    for task in problem.tasks:
+        constrained |= task.weight > 0
+    duration = problem.duration
+    finest = 1.0 / problem.rate
+    h = duration / COARSE_INTERVALS
+    extra = 0
+    while True:
+        q_now = q_base + displacement(times)
+        outside = ((q_now < lo[None] - LIMIT_SLACK) | (q_now > hi[None] + LIMIT_SLACK)).any(axis=1)
+        rows = np.flatnonzero(constrained | outside)
+        if len(rows) == 0:
+            break
+        before_pos, before_ori = problem.errors(q_now[rows], rows)
+        ok = (before_pos.max(initial=0.0) <= SOLVE_TOLERANCE) and (before_ori.max(initial=0.0) <= SOLVE_TOLERANCE) and not outside.any()
+        if ok:
+            break
+        # Warm start: every level starts from the motion as the levels so far left it.
+        result = problem.solver.solve(q_now[rows], [_rows(t, rows) for t in problem.tasks])
+        if h < finest * 0.999:
+            extra += 1
+            if extra > EXTRA_PASSES:
+                break
+        residual = result.q - q_now[rows]
+        level = fit_level(times[rows], residual, max(h, finest * 0.5), duration, problem.loop)
+        levels.append(level)
+        displacement = Displacement(tuple(levels), D)
+        h /= 2.0
+    q_final = np.clip(q_base + displacement(times), lo, hi)
+    diagnostics = _diagnose(problem, q_final, name, span)
+    # The track lists the DOFs that move: the source's and those the displacement moves.
+    moved = np.zeros(D, dtype=bool)
+    for track in tuple(base.tracks) + tuple(base.slerp_joints):
+        moved[np.asarray(track.dofs)] = True
+    for level in levels:
+        moved |= np.abs(level.control).max(axis=0) > 1e-12
+    for task in problem.tasks:  # the final step may move what its tasks allow
+        moved |= task.allowed
+    track_dofs = np.flatnonzero(moved)
+    motion = DisplacedMotionIR(
+        name,
+        sk,
+        base.duration,
+        base.loop,
+        "bspline",
+        span,
+        (Track(track_dofs, times, q_final[:, track_dofs], None, (span,) * len(times)),),
+        (),
+        None,
+        problem.rate,
+        None,
+        None,
+        base=base,
+        displacement=displacement,
+        constraints=tuple(constraints),
+        problem=problem,
+    )
+    return motion, diagnostics
+
+
+def _diagnose(problem: _Problem, q: np.ndarray, name: str, span) -> list:
+    """VH435 / VH436 for each constraint missed by more than REPORT_TOLERANCE."""
+    pos, ori = problem.errors(q)
+    out = []
+    for t, (c, task) in enumerate(zip(problem.constraints, problem.tasks)):
+        miss = np.maximum(pos[:, t], ori[:, t] * problem.skeleton.height if np.isfinite(problem.skeleton.height) else ori[:, t])
+        worst = int(np.argmax(miss))
+        if miss[worst] <= REPORT_TOLERANCE:
+            continue
+        when = problem.times[worst]
+        # Alone at that frame: reachable means another constraint is in the way.
+        alone = problem.solver.solve(q[worst : worst + 1], [_rows(task, np.array([worst]))])
+        if alone.position_error.max() <= REPORT_TOLERANCE and alone.orientation_error.max() <= REPORT_TOLERANCE:
+            others = [o for o, other in zip(problem.constraints, problem.tasks) if o is not c and other.weight[worst] > 0]
+            out.append(
+                diagnostic(
+                    "VH436",
+                    f"`{c.target}` misses its goal by {miss[worst] * 1000:.3g} mm at {when:.4g} s: the other constraints there pull it away",
+                    c.span,
+                    labels=[Label(o.span, "also holds then") for o in others[:3]],
+                    help="each of these can be met alone but not together; give one a larger `weight`, separate their intervals or move a goal",
+                )
+            )
+        else:
+            far = max(alone.position_error.max(), 0.0)
+            what = f"{far * 1000:.3g} mm" if alone.position_error.max() > REPORT_TOLERANCE else f"{np.degrees(alone.orientation_error.max()):.3g} deg"
+            out.append(
+                diagnostic(
+                    "VH435",
+                    f"`{c.target}` cannot reach its goal at {when:.4g} s: it stays {what} away with every allowed DOF within its limits",
+                    c.span,
+                    help="move the goal within reach, let more of the body move (`moving body`), or check the DOF limits",
+                )
+            )
+    return out
+
+
+__all__ = ["DisplacedMotionIR", "Displacement", "Level", "fit_level", "solve", "DEFAULT_RATE", "SOLVE_TOLERANCE"]

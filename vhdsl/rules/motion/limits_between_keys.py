@@ -1,0 +1,108 @@
+"""VH422 motion.limits-between-keys."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from vhdsl.diagnostics.model import Label, Severity
+from vhdsl.rules.base import Rule
+
+SUBDIVISIONS = 32  # samples per key interval: a cubic's overshoot peaks inside it
+FINE_RATE = 240.0  # Hz, at least, for frame tables and solved motions
+SLACK = 1e-9  # rad or m
+
+
+class LimitsBetweenKeys(Rule):
+    """A DOF leaves its limits between keys (or frames), where no key says so.
+
+    ## What it does
+    Samples every motion of the file — keyed, dense and derived — 32 times in every
+    interval between its key (or frame) times and at least 240 times a second, and
+    reports each DOF whose interpolated value leaves its `[lo, hi]`: how far, at what
+    time, and at the keys around it that cause it.
+
+    ## Why
+    The semantic check (VH404) sees the values written in the keys only. An
+    interpolating B-spline overshoots between keys (keys up to 134 deg can sample to
+    153 deg on a knee), and `slerp` turns a joint along the shortest arc, which can take
+    one of its angles past a limit that every key respects.
+
+    ## Example
+    ```vh
+    interpolate bspline
+    key 0 s   { l_knee.rx = 0 deg }
+    key 0.3 s { l_knee.rx = 134 deg }
+    key 0.6 s { l_knee.rx = 0 deg }
+    ```
+
+    ## Fix
+    Add a key where the curve overshoots, use `linear` interpolation for that DOF's
+    motion, or derive a constrained motion (`from NAME`): the solver keeps every DOF
+    inside its limits at every frame.
+    """
+
+    code = "VH422"
+    name = "motion.limits-between-keys"
+    severity = Severity.WARNING
+    summary = "a DOF that leaves its limits between keys or frames"
+
+    def check(self, ctx):
+        from vhdsl.ir.model import solved_model
+
+        model = solved_model(ctx.program)
+        for motion in ctx.motions():
+            if motion.duration <= 0:
+                continue
+            lowered = model.motion(motion.name)
+            if hasattr(lowered, "displacement"):
+                key_times = np.asarray(lowered.tracks[0].times)
+            else:
+                key_times = lowered.key_times()
+            edges = np.unique(np.concatenate([[0.0], key_times, [lowered.duration]]))
+            edges = edges[(edges >= 0) & (edges <= lowered.duration)]
+            inside = (edges[:-1, None] + np.diff(edges)[:, None] * (np.arange(1, SUBDIVISIONS) / SUBDIVISIONS)[None, :]).ravel()
+            grid = lowered.times_at(FINE_RATE)
+            times = np.unique(np.concatenate([edges, inside, grid]))
+            values = lowered.values_at(times)
+            limits = lowered.skeleton.dof_limits
+            over = values - limits[None, :, 1]
+            under = limits[None, :, 0] - values
+            excess = np.maximum(over, under)
+            bad = np.flatnonzero((excess > SLACK).any(axis=0))
+            for d in bad:
+                i = int(np.argmax(excess[:, d]))
+                yield self._report(lowered, d, times[i], values[i, d], excess[i, d], motion)
+
+    def _report(self, lowered, d: int, t: float, value: float, excess: float, motion):
+        skeleton = lowered.skeleton
+        dof = skeleton.dofs[d]
+        rotation = dof.kind == "rotation"
+        show = (lambda v: f"{math.degrees(v):.4g} deg") if rotation else (lambda v: f"{v * 100:.4g} cm")
+        lo, hi = dof.limits
+        before, after = _bracket(lowered, d, t)
+        span = before or after or motion.name_span
+        labels = [Label(after, "to this key")] if after is not None and after is not before else []
+        if dof.limits_span is not None:
+            labels.append(Label(dof.limits_span, "limits declared here"))
+        return self.diagnostic(
+            f"`{dof.name}` reaches {show(value)} at {t:.4g} s, {show(excess)} outside its limits [{show(lo)}, {show(hi)}], between keys that respect them",
+            span,
+            label="the interpolation from this key leaves the limits",
+            labels=labels,
+            help="add a key where it overshoots, interpolate linearly, or derive a constrained motion (`from`), which stays inside the limits",
+        )
+
+
+def _bracket(lowered, d: int, t: float):
+    """The spans of the keys just before and after ``t`` that set DOF ``d``."""
+    for track in list(lowered.tracks) + list(lowered.slerp_joints):
+        if d in np.asarray(track.dofs).tolist() and len(track.spans):
+            times = np.asarray(track.times)
+            i = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 1))
+            j = min(i + 1, len(times) - 1) if times[i] < t or i == len(times) - 1 else i
+            if lowered.loop and times[i] < t and i == len(times) - 1:
+                j = 0
+            return track.spans[i], track.spans[j]
+    return None, None
