@@ -33,7 +33,8 @@ from vhdsl.ir import rotations as rot
 
 POSITION_TOLERANCE = 1e-6  # m: a point is on its goal when this close
 ORIENTATION_TOLERANCE = 1e-6  # rad
-MAX_ITERATIONS = 60
+MAX_ITERATIONS = 100
+STALL_ITERATIONS = 20  # a frame that improves by < 0.1 % for this long is given up
 ACTIVE_SET_PASSES = 4
 DAMPING = 1e-6  # λ₀²: keeps JᵀWJ invertible in a singular pose
 ADAPTIVE_DAMPING = 1e-2  # μ: λ² grows with the squared error
@@ -170,7 +171,7 @@ class Solver:
             improved = total < best[todo] * (1.0 - 1e-3)
             stalled[todo] = np.where(improved, 0, stalled[todo] + 1)
             best[todo] = np.minimum(best[todo], total)
-            keep = ~self._converged(pos_err, ori_err, tolerance) & (stalled[todo] < 8)
+            keep = ~self._converged(pos_err, ori_err, tolerance) & (stalled[todo] < STALL_ITERATIONS)
             if not keep.any():
                 break
             todo, error, jac, weights = todo[keep], error[keep], jac[keep], weights[keep]
