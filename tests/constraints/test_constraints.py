@@ -108,11 +108,14 @@ def test_every_example_constraint_holds_at_every_sampled_frame():
                     error = np.linalg.norm(p - goal, axis=1)
                 elif c.kind == "floor":
                     error = np.maximum(-p[:, 1], 0.0)
+                elif c.anchor is not None:
+                    anchor = _positions(model.skeleton(motion.skeleton_name), sample.values[inside], c.anchor, c.anchor_kind)
+                    error = np.linalg.norm(p - (anchor + c.point), axis=1)
                 else:
-                    error = np.linalg.norm(p - c.point, axis=1)  # world points only in the examples
+                    error = np.linalg.norm(p - c.point, axis=1)
                 assert error.max() <= 1e-4, f"{path.name}: {c.kind} {c.target} misses by {error.max()}"
                 checked += 1
-    assert checked >= 2
+    assert checked >= 5  # gymnastics' two plants, walk_retargeted's two floors and reach
 
 
 # ---------------------------------------------------------------------------- the solver
@@ -296,3 +299,17 @@ def test_lint_finds_a_bspline_overshoot_between_keys(tmp_path):
     assert {d.message.split("`")[1] for d in diagnostics if d.code == "VH422"} == {"l_shoulder.ry", "r_shoulder.ry"}
     diagnostics, _ = lint_file(str(GYMNASTICS), Config())
     assert not [d for d in diagnostics if d.code == "VH422"]
+
+
+def test_the_retargeted_walk_keeps_its_toes_out_of_the_floor_at_1_5_m():
+    model = vhdsl.load(ROOT / "examples" / "walk_retargeted.vh", params={"height": 1.5})
+    skeleton = model.skeleton()
+    toes = [skeleton.site_names.index(n) for n in ("l_forefoot_tip", "r_forefoot_tip")]
+    source = skeleton.forward(model.motion("walk").sample(fps=100).values).site_positions[:, toes, 1]
+    edited = model.motion("walk_retargeted").sample(fps=100).values
+    assert source.min() < -0.01  # the keys, written for 1.75 m, put the toes 1.6 cm into the floor
+    assert skeleton.forward(edited).site_positions[:, toes, 1].min() >= -1e-9
+    limits = skeleton.dof_limits
+    assert (edited >= limits[:, 0]).all() and (edited <= limits[:, 1]).all()
+    # a loop stays a loop: the displacement is periodic
+    assert np.allclose(model.motion("walk_retargeted").values_at(np.array([0.0])), model.motion("walk_retargeted").values_at(np.array([1.1])), atol=1e-12)

@@ -46,7 +46,7 @@ DEFAULT_RATE = 120.0  # Hz: the grid the constraints are solved on
 SOLVE_TOLERANCE = 1e-5  # m (rad for orientations) at the grid frames
 REPORT_TOLERANCE = 1e-4  # m: a constraint missed by more than this is an error
 COARSE_INTERVALS = 4  # knot intervals of the first level
-EXTRA_PASSES = 3  # more passes at the finest level before giving up
+EXTRA_PASSES = 6  # more passes at the finest level before giving up
 LIMIT_SLACK = 1e-9  # rad or m
 
 
@@ -87,18 +87,23 @@ class Level:
         return np.einsum("nk,nkd->nd", weights, self.control[index])
 
 
-def fit_level(t: np.ndarray, values: np.ndarray, h: float, duration: float, periodic: bool, ridge: float = 1e-9) -> Level:
-    """The least-squares cubic B-spline with knot spacing ``h`` through ``values``
-    (F, D) at times ``t`` (F,); control points without data are held near 0 by a
-    small ridge (so the level adds nothing where nothing is asked)."""
+def fit_level(t: np.ndarray, values: np.ndarray, h: float, duration: float, periodic: bool) -> Level:
+    """The cubic B-spline with knot spacing ``h`` that approximates ``values`` (F, D)
+    at times ``t`` (F,), by the multilevel B-spline approximation Lee & Shin use (Lee,
+    Wolberg & Shin 1997): each data point asks each of its four control points for
+    φ = w r / Σ w², and a control point takes the w²-weighted mean of what it is asked;
+    one with no data stays 0, so the level adds nothing where nothing is asked. O(F):
+    a scatter-add, no linear system (ten minutes at 120 Hz is 72,000 frames)."""
     intervals = max(1, int(round(duration / h)))
     count = intervals if periodic else intervals + 3
     index, weights = _basis(t, h, count, periodic)
-    A = np.zeros((len(t), count))
-    np.add.at(A, (np.repeat(np.arange(len(t)), 4), index.ravel()), weights.ravel())
-    normal = A.T @ A
-    normal[np.diag_indices(count)] += ridge * max(1.0, float(normal.diagonal().max()))
-    control = np.linalg.solve(normal, A.T @ values)
+    w2 = weights * weights
+    share = weights / w2.sum(axis=1, keepdims=True)  # (F, 4): φ = share · r
+    numerator = np.zeros((count, values.shape[1]))
+    denominator = np.zeros(count)
+    np.add.at(numerator, index.ravel(), (w2 * share)[..., None].reshape(-1, 1) * np.repeat(values, 4, axis=0))
+    np.add.at(denominator, index.ravel(), w2.ravel())
+    control = np.divide(numerator, denominator[:, None], out=np.zeros_like(numerator), where=denominator[:, None] > 0)
     return Level(h, control, periodic)
 
 
@@ -304,12 +309,12 @@ def solve(base: MotionIR, constraints, name: str, span, rate: float | None = Non
         rows = np.flatnonzero(constrained | outside)
         if len(rows) == 0:
             break
-        before_pos, before_ori = problem.errors(q_now[rows], rows)
+        # Warm start: every level starts from the motion as the levels so far left it.
+        result = problem.solver.solve(q_now[rows], [_rows(t, rows) for t in problem.tasks])
+        before_pos, before_ori = result.initial_position_error, result.initial_orientation_error
         ok = (before_pos.max(initial=0.0) <= SOLVE_TOLERANCE) and (before_ori.max(initial=0.0) <= SOLVE_TOLERANCE) and not outside.any()
         if ok:
             break
-        # Warm start: every level starts from the motion as the levels so far left it.
-        result = problem.solver.solve(q_now[rows], [_rows(t, rows) for t in problem.tasks])
         if h < finest * 0.999:
             extra += 1
             if extra > EXTRA_PASSES:

@@ -38,6 +38,7 @@ STALL_ITERATIONS = 20  # a frame that improves by < 0.1 % for this long is given
 ACTIVE_SET_PASSES = 4
 DAMPING = 1e-6  # λ₀²: keeps JᵀWJ invertible in a singular pose
 ADAPTIVE_DAMPING = 1e-2  # μ: λ² grows with the squared error
+CHUNK = 2048  # frames per block: (N, points, D, 3) Jacobians stay a few MB
 
 
 @dataclass
@@ -66,12 +67,15 @@ class Task:
 class Result:
     """``q`` (N, D) the solution (inside the limits); ``position_error`` (N, T) the
     distance of each task's point from its goal (0 where inactive; a floor's depth
-    below it), ``orientation_error`` (N, T) rad; ``iterations`` used."""
+    below it), ``orientation_error`` (N, T) rad; ``iterations`` used; ``initial_*``
+    the same errors at the start (q0 put inside the limits)."""
 
     q: np.ndarray
     position_error: np.ndarray
     orientation_error: np.ndarray
     iterations: int
+    initial_position_error: np.ndarray | None = None
+    initial_orientation_error: np.ndarray | None = None
 
 
 class Solver:
@@ -144,10 +148,67 @@ class Solver:
         return p, linear.swapaxes(-1, -2), angular.swapaxes(-1, -2), R
 
     # ------------------------------------------------------------------ solve
-    def solve(self, q0: np.ndarray, tasks: list[Task], free: np.ndarray | None = None, iterations: int = MAX_ITERATIONS, tolerance: float = POSITION_TOLERANCE) -> Result:
+    def solve(
+        self,
+        q0: np.ndarray,
+        tasks: list[Task],
+        free: np.ndarray | None = None,
+        iterations: int = MAX_ITERATIONS,
+        tolerance: float = POSITION_TOLERANCE,
+        restarts: int = 0,
+    ) -> Result:
         """Solve every frame of ``q0`` (N, D) for ``tasks`` (rows active per frame by
         their weights). ``free`` (N, D) bool: the DOFs that may move per frame (default:
-        the union of the allowed DOFs of the tasks active at that frame)."""
+        the union of the allowed DOFs of the tasks active at that frame).
+
+        ``restarts`` > 0 solves the frames that failed again from that many random poses
+        inside the limits (seeded: deterministic) and keeps the best: for one-off
+        targets only, never for motion editing, where the solution must stay near the
+        pose it started from."""
+        result = self._chunked(q0, tasks, free, iterations, tolerance)
+        rng = np.random.default_rng(0)
+        for _ in range(restarts):
+            failed = ~self._converged(result.position_error, result.orientation_error, tolerance)
+            if not failed.any():
+                break
+            rows = np.flatnonzero(failed)
+            mask = free[rows] if free is not None else None
+            start = result.q[rows].copy()
+            moving = np.zeros(self.n_dofs, dtype=bool)
+            for task in tasks:
+                moving |= task.allowed
+            lo, hi = self.limits[moving, 0], self.limits[moving, 1]
+            start[:, moving] = rng.uniform(np.maximum(lo, -np.pi), np.minimum(hi, np.pi), (len(rows), moving.sum()))
+            again = self._solve(start, [_slice(task, rows) for task in tasks], mask, iterations, tolerance)
+            better = (again.position_error.sum(axis=1) + again.orientation_error.sum(axis=1)) < (
+                result.position_error[rows].sum(axis=1) + result.orientation_error[rows].sum(axis=1)
+            )
+            keep = rows[better]
+            result.q[keep] = again.q[better]
+            result.position_error[keep] = again.position_error[better]
+            result.orientation_error[keep] = again.orientation_error[better]
+        return result
+
+    def _chunked(self, q0, tasks, free, iterations, tolerance) -> Result:
+        """:meth:`_solve` over blocks of :data:`CHUNK` frames, so that the Jacobians
+        of a long motion stay bounded in memory (a loop over blocks, not frames)."""
+        n = len(q0)
+        if n <= CHUNK:
+            return self._solve(q0, tasks, free, iterations, tolerance)
+        parts = []
+        for start in range(0, n, CHUNK):
+            rows = np.arange(start, min(n, start + CHUNK))
+            parts.append(self._solve(q0[rows], [_slice(t, rows) for t in tasks], None if free is None else free[rows], iterations, tolerance))
+        return Result(
+            np.concatenate([p.q for p in parts]),
+            np.concatenate([p.position_error for p in parts]),
+            np.concatenate([p.orientation_error for p in parts]),
+            max(p.iterations for p in parts),
+            np.concatenate([p.initial_position_error for p in parts]),
+            np.concatenate([p.initial_orientation_error for p in parts]),
+        )
+
+    def _solve(self, q0, tasks, free, iterations, tolerance) -> Result:
         q = np.clip(np.array(q0, dtype=float), self.limits[:, 0], self.limits[:, 1])
         n, D = q.shape
         if free is None:
@@ -167,6 +228,8 @@ class Solver:
         for used in range(1, iterations + 1):
             sub = [_slice(task, todo) for task in tasks]
             error, jac, weights, pos_err, ori_err = self._residual(q[todo], sub, points)
+            if used == 1:
+                initial = (pos_err.copy(), ori_err.copy())
             total = pos_err.sum(axis=1) + ori_err.sum(axis=1)
             improved = total < best[todo] * (1.0 - 1e-3)
             stalled[todo] = np.where(improved, 0, stalled[todo] + 1)
@@ -177,7 +240,9 @@ class Solver:
             todo, error, jac, weights = todo[keep], error[keep], jac[keep], weights[keep]
             q[todo] = self._step(q[todo], error, jac, weights, free[todo])
         error, jac, weights, pos_err, ori_err = self._residual(q, tasks, points)
-        return Result(q, pos_err, ori_err, used)
+        if iterations < 1:
+            initial = (pos_err, ori_err)
+        return Result(q, pos_err, ori_err, used, *initial)
 
     @staticmethod
     def _converged(pos_err, ori_err, tolerance: float = POSITION_TOLERANCE) -> np.ndarray:
