@@ -58,8 +58,11 @@ def _cases():
         model = vhdsl.load(path)
         local = [model.motion(n) for n in model.motion_names if n in model.program.local_motions]
         skeletons = list(dict.fromkeys([m.skeleton.name for m in local] + list(model.program.local_skeletons)))
+        # `--all-motions` writes every motion of the skeleton, a used module's too (a
+        # derived motion's source, e.g. walk_retargeted's walk).
+        every = [model.motion(n) for n in model.motion_names]
         for name in skeletons:
-            motions = [(m.name, float(m.duration), bool(m.loop)) for m in local if m.skeleton.name == name]
+            motions = [(m.name, float(m.duration), bool(m.loop)) for m in every if m.skeleton.name == name]
             out.append((path, name, motions))
     return out
 

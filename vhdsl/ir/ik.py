@@ -100,18 +100,19 @@ class Solver:
         self.joint_dofs = [list(j.dofs) for j in skeleton.joints]
 
     # ------------------------------------------------------------------ Jacobian
-    def dof_frames(self, fk) -> tuple[np.ndarray, np.ndarray]:
-        """World axis (N, D, 3) and pivot (N, D, 3) of every DOF, from the joints' final
-        frames: the frame before DOF k is R_j (Π_{m ≥ k} X_m)ᵀ, and the origin before a
-        rotation moves back by the translations after it."""
+    def dof_frames(self, fk, needed=None) -> tuple[np.ndarray, np.ndarray]:
+        """World axis (N, D, 3) and pivot (N, D, 3) of every DOF (of the joints that
+        have a DOF in ``needed``, when given), from the joints' final frames: the frame
+        before DOF k is R_j (Π_{m ≥ k} X_m)ᵀ, and the origin before a rotation moves
+        back by the translations after it."""
         R = fk.rotations  # (N, J, 3, 3)
         P = fk.positions
         n = R.shape[0]
-        axes = np.empty((n, self.n_dofs, 3))
-        pivots = np.empty((n, self.n_dofs, 3))
+        axes = np.zeros((n, self.n_dofs, 3))
+        pivots = np.zeros((n, self.n_dofs, 3))
         q = self._q
         for j, dofs in enumerate(self.joint_dofs):
-            if not dofs:
+            if not dofs or (needed is not None and not needed[dofs].any()):
                 continue
             frame = R[:, j]
             origin = P[:, j].copy()
@@ -128,23 +129,27 @@ class Solver:
                     pivots[:, d] = origin
         return axes, pivots
 
-    def jacobian(self, q: np.ndarray, points) -> tuple:
+    def jacobian(self, q: np.ndarray, points, needed: np.ndarray | None = None) -> tuple:
         """For ``points`` [(joint, offset (3,))]: world positions (N, K, 3), position
         Jacobians (N, K, 3, D), angular Jacobians of their joints (N, K, 3, D) and the
-        joints' rotations (N, K, 3, 3)."""
+        joints' rotations (N, K, 3, 3). With ``needed`` (D,) bool only those columns are
+        computed (the others are 0)."""
         self._q = q
         fk = self.skeleton.forward(q)
-        axes, pivots = self.dof_frames(fk)
+        axes, pivots = self.dof_frames(fk, needed)
         joints = np.array([j for j, _ in points], dtype=np.int64)
         offsets = np.array([o for _, o in points], dtype=float).reshape(len(points), 3)
         R = fk.rotations[:, joints]  # (N, K, 3, 3)
         p = fk.positions[:, joints] + np.einsum("nkij,kj->nki", R, offsets)
-        mask = self.below[:, joints].T  # (K, D)
-        arm = p[:, :, None, :] - pivots[:, None, :, :]  # (N, K, D, 3)
-        w = np.broadcast_to(axes[:, None], arm.shape)
-        linear = np.where(self.kind_rotation[None, None, :, None], np.cross(w, arm), w)
-        linear = linear * mask[None, :, :, None]
-        angular = np.where(self.kind_rotation[None, None, :, None], w, 0.0) * mask[None, :, :, None]
+        cols = np.arange(self.n_dofs) if needed is None else np.flatnonzero(needed)
+        mask = self.below[cols][:, joints].T  # (K, C)
+        rotation = self.kind_rotation[cols][None, None, :, None]
+        arm = p[:, :, None, :] - pivots[:, None, cols, :]  # (N, K, C, 3)
+        w = np.broadcast_to(axes[:, None, cols], arm.shape)
+        linear = np.zeros((len(q), len(points), self.n_dofs, 3))
+        angular = np.zeros_like(linear)
+        linear[:, :, cols] = np.where(rotation, np.cross(w, arm), w) * mask[None, :, :, None]
+        angular[:, :, cols] = np.where(rotation, w, 0.0) * mask[None, :, :, None]
         return p, linear.swapaxes(-1, -2), angular.swapaxes(-1, -2), R
 
     # ------------------------------------------------------------------ solve
@@ -251,7 +256,10 @@ class Solver:
     def _residual(self, q, tasks, points):
         """The stacked error e (N, M), Jacobian (N, M, D), row weights (N, M), and each
         task's position / orientation error (N, T)."""
-        p, lin, ang, R = self.jacobian(q, points)
+        needed = np.zeros(self.n_dofs, dtype=bool)
+        for task in tasks:
+            needed |= task.allowed
+        p, lin, ang, R = self.jacobian(q, points, needed)
         rows_e, rows_j, rows_w = [], [], []
         n = q.shape[0]
         pos_err = np.zeros((n, len(tasks)))
