@@ -140,7 +140,8 @@ def _added_blank(kind: str, items, index: int) -> str | None:
 
     - top-level declarations are separated (consecutive `use` lines are not);
     - in a skeleton, every joint and mirror after the first statement;
-    - in a motion, the first key after the settings (duration, loop, ...).
+    - in a motion, the first key after the settings (duration, loop, ...), and the
+      first constraint after the keys or the `from`.
     """
     item = items[index]
     if index == 0:
@@ -151,7 +152,12 @@ def _added_blank(kind: str, items, index: int) -> str | None:
         return "before"
     if kind == "motion" and isinstance(item, ast.KeyDecl) and not isinstance(items[index - 1], ast.KeyDecl):
         return "before"
+    if kind == "motion" and isinstance(item, _CONSTRAINTS) and not isinstance(items[index - 1], _CONSTRAINTS):
+        return "before"
     return None
+
+
+_CONSTRAINTS = (ast.PlantDecl, ast.PinDecl, ast.ReachDecl, ast.FloorDecl)
 
 
 class _Printer:
