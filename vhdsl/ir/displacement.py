@@ -146,8 +146,8 @@ class DisplacedMotionIR(MotionIR):
             values = self.problem.finish(folded, values)
         return values
 
-    def key_times(self) -> np.ndarray:
-        return self.tracks[0].times if self.tracks else np.zeros(1)
+    # key_times(): a grid at ``rate`` including the duration (MotionIR's frame-table rule),
+    # so a loop's frames span the whole cycle for the back ends that play frames.
 
 
 # ---------------------------------------------------------------------------- solving
