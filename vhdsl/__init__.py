@@ -73,10 +73,16 @@ def load(path: str | os.PathLike[str], params: Mapping[str, ParamValue] | None =
     diagnostics when the file has errors (:class:`SourceNotFoundError` when it does not
     exist); the model's ``diagnostics`` keeps any warnings.
     """
+    from vhdsl.diagnostics.model import CompileError
     from vhdsl.ir.model import Model
 
     program, diagnostics, sources = _analyze(path, params)
-    return Model(program, diagnostics, sources)
+    model = Model(program, diagnostics, sources)
+    found = model.solve()  # constraints that cannot be met are errors too
+    if any(d.severity.name == "ERROR" for d in found):
+        raise CompileError(list(diagnostics) + found, sources)
+    model.diagnostics.extend(found)
+    return model
 
 
 def _analyze(path, params):

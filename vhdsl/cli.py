@@ -146,10 +146,20 @@ def analyze_path(path: str, params, stdin: tuple[str, str] | None = None):
         from vhdsl.semantic import analyze_text
 
         name, text = stdin if stdin is not None else ("<stdin>", "")
-        return analyze_text(text, name, params)
+        return _solved(*analyze_text(text, name, params))
     if not Path(path).is_file():
         return None, [cannot_read(path, IsADirectoryError() if Path(path).is_dir() else None)], {}
-    return analyze_file(path, params)
+    return _solved(*analyze_file(path, params))
+
+
+def _solved(program, diagnostics, sources):
+    """Constraints that cannot be met are errors of `check` too (the solver runs when a
+    motion is derived or constrained)."""
+    if program is not None and any(m.constraints for m in program.motions.values()):
+        from vhdsl.ir.model import solve_diagnostics
+
+        diagnostics = solve_diagnostics(program, diagnostics)
+    return program, diagnostics, sources
 
 
 def load_model(path: str, params, fmt: str = "text", stdin: tuple[str, str] | None = None):
@@ -166,9 +176,9 @@ def load_model(path: str, params, fmt: str = "text", stdin: tuple[str, str] | No
         return None, status
     if diagnostics:
         print_diagnostics(diagnostics, sources, fmt)
-    from vhdsl.ir.model import Model
+    from vhdsl.ir.model import solved_model
 
-    return Model(program, diagnostics, sources), EXIT_OK
+    return solved_model(program, diagnostics, sources), EXIT_OK
 
 
 def read_source(path: str):

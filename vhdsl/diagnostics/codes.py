@@ -91,6 +91,28 @@ _TABLE = [
     Code("VH458", "motion.root-carry", E, "a root that cannot be carried over"),
     Code("VH459", "motion.no-mirror-image", E, "a DOF with no mirror image"),
     Code("VH460", "motion.weight-keys", E, "blend weight keys out of order or summing to zero"),
+    # -- constraints (issue11: VH430-VH449; VH430-VH432 were the derived motion's own
+    # checks before `from` became the motion algebra's: VH450-VH453 now)
+    Code("VH433", "constraint.time", E, "a constraint's time outside the motion, or an interval that ends before it starts",
+         "## What it does\nReports a time of `at`/`from ... to ...` outside [0, duration], or `from B to A` with A < B.\n"
+         "## Why\nThe constraint would hold at no frame of the motion.\n"
+         "## Example\n```vh\nplant l_talocrural from 2 s to 1 s\n```\n"
+         "## Fix\nGive times inside the motion, earlier first."),
+    Code("VH434", "constraint.no-dofs", E, "a constraint that no allowed DOF can move",
+         "## What it does\nReports a constraint whose `moving chain` does not lead to the target, whose chain's joints declare no DOF, or a chain whose first joint is not above its last.\n"
+         "## Why\nThe solver could not move the target at all: the result would silently ignore the constraint.\n"
+         "## Example\n```vh\nreach l_hand_tip to (0.3, 1.2, 0.3) m at 1 s moving chain r_shoulder to r_elbow\n```\n"
+         "## Fix\nName a chain that ends at the target's joint (or above it) and has DOFs, or let the whole body move (`moving body`)."),
+    Code("VH435", "constraint.unreachable", E, "a constraint the solver cannot meet within its tolerance",
+         "## What it does\nReports a constraint that still misses its goal after the solver has used every allowed DOF within its limits; the message says by how much and at which time.\n"
+         "## Why\nA partial result would look right and be wrong; vhc never writes one.\n"
+         "## Example\n```vh\nreach l_hand_tip to (0, 3, 0) m at 1 s   // 3 m up: out of reach\n```\n"
+         "## Fix\nMove the goal within reach, let more joints move, or widen limits that are too tight."),
+    Code("VH436", "constraint.conflict", E, "constraints that cannot hold together",
+         "## What it does\nReports two constraints that ask for different things of one target at one time, or that the solver cannot meet together although each could be met alone.\n"
+         "## Why\nThe solver would trade one against the other and meet neither.\n"
+         "## Example\n```vh\npin l_talocrural at (0.1, 0.08, 0) m from 0 s to 2 s\npin l_talocrural at (0.1, 0.08, 0.5) m from 1 s to 3 s\n```\n"
+         "## Fix\nMake the intervals disjoint, or give the goals that can both hold."),
     # -- formats in and out
     # -- import of BVH (VH601-VH629)
     Code("VH601", "import.bvh-syntax", E, "a BVH hierarchy with something BVH does not allow at that point"),

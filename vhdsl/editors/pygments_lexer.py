@@ -71,6 +71,8 @@ OTHER_KEYWORDS = (
     # the motion algebra (`from EXPR`)
     "from", "then", "crossfade", "carry", "speed", "trim", "to", "offset", "repeat",
     "stride", "reverse", "blend", "layer", "weight", "relative", "mask", "on",
+    # constraints (of a keyed, dense or derived motion)
+    "plant", "pin", "reach", "floor", "moving", "body", "except", "translation", "chain",
 )
 KEYWORDS = ("use",) + DECLARATION_KEYWORDS + OTHER_KEYWORDS
 INTERPOLATIONS = ("step", "linear", "slerp", "bspline")

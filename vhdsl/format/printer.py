@@ -148,7 +148,8 @@ def _added_blank(kind: str, items, index: int) -> str | None:
 
     - top-level declarations are separated (consecutive `use` lines are not);
     - in a skeleton, every joint and mirror after the first statement;
-    - in a motion, the first key after the settings (duration, loop, ...).
+    - in a motion, the first key after the settings (duration, loop, ...), and the
+      first constraint after the keys or the `from`.
     """
     item = items[index]
     if index == 0:
@@ -159,7 +160,12 @@ def _added_blank(kind: str, items, index: int) -> str | None:
         return "before"
     if kind == "motion" and isinstance(item, ast.KeyDecl) and not isinstance(items[index - 1], ast.KeyDecl):
         return "before"
+    if kind == "motion" and isinstance(item, _CONSTRAINTS) and not isinstance(items[index - 1], _CONSTRAINTS):
+        return "before"
     return None
+
+
+_CONSTRAINTS = (ast.PlantDecl, ast.PinDecl, ast.ReachDecl, ast.FloorDecl)
 
 
 class _Printer:
@@ -561,6 +567,48 @@ class _Printer:
         for row in rows:
             self.emit(Line(indent + INDENT, (" " * TABLE_GAP).join(cell.rjust(width) for cell in row)))
         return self.emit(Line(indent, "|}"))
+
+    # ------------------------------------------------------------------ constraints
+    def print_PlantDecl(self, node: ast.PlantDecl, indent: int) -> Line:
+        return self.simple(node, indent, f"plant {node.target.value} {self.interval(node.interval)}{self.options(node.options)}")
+
+    def print_PinDecl(self, node: ast.PinDecl, indent: int) -> Line:
+        code = f"pin {node.target.value} at {self.point(node.point)} {self.interval(node.interval)}{self.options(node.options)}"
+        return self.simple(node, indent, code)
+
+    def print_ReachDecl(self, node: ast.ReachDecl, indent: int) -> Line:
+        when = f"at {self.expr(node.when.time)}" if isinstance(node.when, ast.AtTime) else self.interval(node.when)
+        code = f"reach {node.target.value} to {self.point(node.point)} {when}"
+        if node.orientation is not None:
+            code += f" orient {self.vector(node.orientation.axis)} {self.expr(node.orientation.angle)}"
+        return self.simple(node, indent, code + self.options(node.options))
+
+    def print_FloorDecl(self, node: ast.FloorDecl, indent: int) -> Line:
+        code = "floor " + ", ".join(t.value for t in node.targets)
+        if node.interval is not None:
+            code += " " + self.interval(node.interval)
+        return self.simple(node, indent, code + self.options(node.options))
+
+    def interval(self, node: ast.Interval) -> str:
+        return f"from {self.expr(node.start)} to {self.expr(node.end)}"
+
+    def point(self, node) -> str:
+        if isinstance(node, ast.Vector):
+            return self.vector(node)
+        return node.anchor.value + (f" + {self.vector(node.offset)}" if node.offset is not None else "")
+
+    def options(self, options) -> str:
+        out = []
+        for option in options:
+            if isinstance(option, ast.WeightOption):
+                out.append(f"weight {self.expr(option.value)}")
+            elif option.kind == "root":
+                out.append("moving root translation")
+            elif option.kind == "chain":
+                out.append(f"moving chain {option.start.value} to {option.end.value}")
+            else:
+                out.append("moving body" + ("" if option.root_translation else " except root translation"))
+        return "".join(" " + o for o in out)
 
     # ------------------------------------------------------------------ keys
     def key_is_one_line(self, node: ast.KeyDecl) -> bool:

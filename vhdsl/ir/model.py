@@ -32,6 +32,7 @@ class Model:
         self._skeletons: dict[str, SkeletonIR] = {}
         self._motions: dict[str, MotionIR] = {}
         self._by_id: dict[int, MotionIR] = {}
+        self._found: dict[int, list] = {}  # what solving each constrained motion reported
 
     def skeleton(self, name: str | None = None) -> SkeletonIR:
         """The skeleton called ``name``; with None, the only or the first one."""
@@ -54,18 +55,37 @@ class Model:
         return self._motions[name]
 
     def _lower(self, motion: sem.Motion) -> MotionIR:
-        """Lower one checked motion (once: operands of compositions are cached by
-        identity, since a used module's motion may share a name with a local one)."""
+        """Lower one checked motion, once (cached by identity: operands of compositions
+        are shared, and a used module's motion may share a name with a local one). A
+        composed motion is lowered by the motion algebra; a constrained one (keyed,
+        dense or composed) is then solved, and what the solver reports is kept for
+        :meth:`solve`."""
         cached = self._by_id.get(id(motion))
-        if cached is None:
-            if motion.composition is not None:
-                from vhdsl.ir.compose import lower_composition
+        if cached is not None:
+            return cached
+        if motion.composition is not None:
+            from vhdsl.ir.compose import lower_composition
 
-                cached = lower_composition(motion, self._lower)
-            else:
-                cached = lower_motion(motion, self.skeleton(motion.skeleton.name))
-            self._by_id[id(motion)] = cached
+            cached = lower_composition(motion, self._lower)
+        else:
+            cached = lower_motion(motion, self.skeleton(motion.skeleton.name))
+        if motion.constraints:
+            from vhdsl.ir.displacement import solve
+
+            cached, self._found[id(motion)] = solve(cached, motion.constraints, motion.name, motion.span, motion.solve_rate)
+        self._by_id[id(motion)] = cached
         return cached
+
+    def solve(self) -> list:
+        """Lower every constrained motion now and return the diagnostics their solving
+        produced (VH435, VH436): a command checks these before it uses the model, so
+        that a constraint that cannot be met is an error, not a silent partial result."""
+        found: list = []
+        for motion in self.program.motions.values():
+            if motion.constraints:
+                self._lower(motion)
+                found.extend(self._found.get(id(motion), []))
+        return found
 
     def __repr__(self) -> str:
         return f"<vhdsl.Model {self.path!r}: skeletons {self.skeleton_names}, motions {self.motion_names}>"
@@ -73,6 +93,31 @@ class Model:
 
 def _ordered(local: list[str], everything: dict) -> list[str]:
     return list(local) + [n for n in everything if n not in local]
+
+
+def solved_model(program: sem.Program, diagnostics=(), sources=None) -> Model:
+    """The program's Model, kept on the program so that solving its constrained
+    motions (in :meth:`Model.solve`, which a check runs) is done once for every command
+    that goes on to use them."""
+    model = program.__dict__.get("_solved_model")
+    if model is None:
+        model = Model(program, diagnostics, sources)
+        program.__dict__["_solved_model"] = model
+    else:
+        model.diagnostics = list(diagnostics) or model.diagnostics
+        model.sources = dict(sources or {}) or model.sources
+    return model
+
+
+def solve_diagnostics(program: sem.Program, diagnostics) -> list:
+    """``diagnostics`` plus what solving the program's constraints reports (nothing is
+    solved when ``diagnostics`` already hold an error)."""
+    from vhdsl.diagnostics import Severity
+
+    diagnostics = list(diagnostics)
+    if program is None or any(d.severity is Severity.ERROR for d in diagnostics):
+        return diagnostics
+    return diagnostics + solved_model(program).solve()
 
 
 def lower_program(program: sem.Program, diagnostics=(), sources=None) -> Model:

@@ -22,7 +22,8 @@ from vhdsl.diagnostics import Label, diagnostic
 from vhdsl.diagnostics.suggest import did_you_mean
 from vhdsl.semantic import units
 from vhdsl.semantic.model import Composition, Motion, Skeleton
-from vhdsl.semantic.units import CYCLE, LENGTH, NONE, TIME, Scope
+from vhdsl.semantic.constraints import CONSTRAINT_NODES, build_constraints
+from vhdsl.semantic.units import CYCLE, FREQUENCY, LENGTH, NONE, TIME, Scope
 from vhdsl.source import SourceFile
 from vhdsl.syntax import ast
 
@@ -127,7 +128,10 @@ class CompositionBuilder:
         froms = [item for item in decl.items if isinstance(item, ast.FromDecl)]
         for extra in froms[1:]:
             self.error("VH106", "`from` is given twice", extra.span, labels=[Label(froms[0].span, "first given here")], help="keep one of them")
+        constraints = [item for item in decl.items if isinstance(item, CONSTRAINT_NODES)]
         for item in decl.items:
+            if isinstance(item, ast.RateDecl) and constraints:
+                continue  # the rate the constraints are solved at
             if isinstance(item, (ast.KeyDecl, ast.DurationDecl, ast.LoopDecl, ast.InterpolateDecl, ast.RateDecl, ast.ChannelsDecl, ast.FramesDecl)):
                 self.error(
                     "VH453",
@@ -141,6 +145,16 @@ class CompositionBuilder:
             return None
         motion = Motion(decl.name.value, skeleton, composition.duration, composition.loop, "composed", decl.span, decl.name.span)
         motion.composition = composition
+        if constraints:
+            # The composed motion is the source the constraints edit (a derived motion).
+            motion.constraints = build_constraints(motion, constraints, self.scope, self.report)
+            rate = next((item for item in decl.items if isinstance(item, ast.RateDecl)), None)
+            if rate is not None:
+                motion.solve_rate = self._eval(units.expect, rate.value, self.scope, FREQUENCY, "the solving rate")
+                if motion.solve_rate is not None and not motion.solve_rate > 0:
+                    self.error("VH112", "the rate must be positive", rate.value.span, help="constraints are solved at a positive rate, e.g. `rate 120 Hz`")
+                if self.failed:
+                    return None
         return motion
 
     # ------------------------------------------------------------------ expressions

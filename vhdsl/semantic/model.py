@@ -178,6 +178,39 @@ class Composition:
 
 
 @dataclass
+class Constraint:
+    """One checked constraint of a motion (SI units, times in seconds).
+
+    ``kind`` "plant" | "pin" | "reach" | "floor"; ``target`` the site or joint it
+    holds, ``target_kind`` "site" | "joint"; it holds over [``start``, ``end``] (equal
+    for `at`). The goal point is ``point`` (3,) in the world, or ``anchor`` (a site or
+    joint, ``anchor_kind``) plus the world offset ``point``; a plant's point is None
+    (where the target is at ``start``). ``orientation`` (3, 3) the target frame's
+    world rotation, or None. ``weight`` > 0. The DOFs that may move: ``moving`` "body"
+    (every DOF above the target, the root's translation only if ``root_translation``)
+    or "chains" (the joints of each (upper, lower) pair in ``chains``, plus the root's
+    translation if ``root_translation``). ``span`` the statement, ``target_span`` the
+    name."""
+
+    kind: str
+    target: str
+    target_kind: str
+    start: float
+    end: float
+    span: Span
+    target_span: Span
+    point: np.ndarray | None = None
+    anchor: str | None = None
+    anchor_kind: str | None = None
+    orientation: np.ndarray | None = None
+    weight: float = 1.0
+    moving: str = "body"
+    root_translation: bool = True
+    chains: list = field(default_factory=list)
+    moving_span: Span | None = None
+
+
+@dataclass
 class Motion:
     """A checked motion bound to ``skeleton``.
 
@@ -185,7 +218,11 @@ class Motion:
     [0, duration]), ``frames`` ((N, C) SI values, one column per ``channels`` entry,
     sampled at ``rate`` Hz), or ``composition`` (made of other motions, ``from``).
     ``duration`` is in seconds; ``loop`` True repeats the cycle; ``interpolation`` is
-    "step" | "linear" | "slerp" | "bspline" ("composed" for a composition)."""
+    "step" | "linear" | "slerp" | "bspline" ("composed" for a composition).
+
+    Any motion may carry ``constraints`` (a keyed, dense or composed one: the form it
+    has is the source the constraints edit), which the IR solves
+    (:mod:`vhdsl.ir.displacement`) at ``solve_rate`` Hz (None: the default)."""
 
     name: str
     skeleton: Skeleton
@@ -200,6 +237,8 @@ class Motion:
     frames: np.ndarray | None = None
     frames_span: Span | None = None
     composition: Composition | None = None
+    constraints: list[Constraint] = field(default_factory=list)
+    solve_rate: float | None = None
 
 
 @dataclass

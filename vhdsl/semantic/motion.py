@@ -15,6 +15,7 @@ import numpy as np
 
 from vhdsl.diagnostics import Label, diagnostic
 from vhdsl.semantic import units
+from vhdsl.semantic.constraints import CONSTRAINT_NODES, build_constraints
 from vhdsl.semantic.model import Key, Motion, Skeleton
 from vhdsl.diagnostics.suggest import did_you_mean
 from vhdsl.semantic.units import ANGLE, CYCLE, FREQUENCY, LENGTH, TIME, EvalError, Scope
@@ -76,6 +77,13 @@ class MotionBuilder:
         return dof
 
     def build(self) -> Motion | None:
+        constraints = [item for item in self.decl.items if isinstance(item, CONSTRAINT_NODES)]
+        motion, scope = self._build()
+        if motion is not None and constraints:
+            motion.constraints = build_constraints(motion, constraints, scope, self.report)
+        return motion
+
+    def _build(self) -> tuple[Motion | None, Scope | None]:
         decl = self.decl
         skeleton = self.skeletons.get(decl.skeleton.value)
         if skeleton is None:
@@ -88,12 +96,14 @@ class MotionBuilder:
                     or "declare it, or `use` the module that does (e.g. `use humanoid`)",
                 )
             )
-            return None
+            return None, None
         # Motion values may use the bound skeleton's parameters (`-0.02 H`, `0.1 * height`).
         scope = Scope({name: units.Value(value, skeleton.param_kinds[name]) for name, value in skeleton.params.items()})
         settings: dict[type, ast.Node] = {}
         keys: list[ast.KeyDecl] = []
         for item in decl.items:
+            if isinstance(item, CONSTRAINT_NODES):
+                continue
             if isinstance(item, ast.KeyDecl):
                 keys.append(item)
             elif type(item) in settings:
@@ -131,20 +141,20 @@ class MotionBuilder:
                     help="split it into two motions",
                 )
             )
-            return None
+            return None, scope
         if dense:
-            return self._frames(motion, settings, scope, duration)
+            return self._frames(motion, settings, scope, duration), scope
         if not keys:
             self.report(
                 diagnostic(
                     "VH409",
                     f"motion `{decl.name.value}` has no keys and no frames",
                     decl.name.span,
-                    help="add keys, e.g. `key 0 s { joint.rx = 0 deg }`",
+                    help="add keys, e.g. `key 0 s { joint.rx = 0 deg }`, or make it of another motion: `from walk`",
                 )
             )
-            return None
-        return self._keys(motion, keys, scope, duration, settings.get(ast.DurationDecl))
+            return None, scope
+        return self._keys(motion, keys, scope, duration, settings.get(ast.DurationDecl)), scope
 
     # ------------------------------------------------------------------ keys
     def _keys(self, motion: Motion, decls: list[ast.KeyDecl], scope: Scope, duration, duration_decl) -> Motion | None:

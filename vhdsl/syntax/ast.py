@@ -479,12 +479,104 @@ del _node
 
 
 class FromDecl(Node):
-    """``from EXPR``: the motion is made of other motions."""
+    """``from EXPR``: the motion is made of other motions (and edited by the
+    constraints beside it, if any)."""
 
     source: MotionExpr
 
 
-MotionItem = Union[DurationDecl, LoopDecl, InterpolateDecl, KeyDecl, RateDecl, ChannelsDecl, FramesDecl, FromDecl]
+# ----------------------------------------------------------------------------- constraints
+
+
+class AtTime(Node):
+    """``at TIME``: a constraint that holds at one instant."""
+
+    time: Expr
+
+
+class Interval(Node):
+    """``from TIME to TIME``: a constraint that holds over a closed interval."""
+
+    start: Expr
+    end: Expr
+
+
+class RelativePoint(Node):
+    """``NAME [+ (x, y, z) m]``: a site's or joint's world position plus a world offset."""
+
+    anchor: Ident
+    offset: Vector | None = None
+
+
+Point = Union[Vector, RelativePoint]
+
+
+class Orientation(Node):
+    """``orient (axis) angle``: the constrained frame's world orientation."""
+
+    axis: Vector
+    angle: Expr
+
+
+class WeightOption(Node):
+    """``weight W``: a plain number > 0, 1 when not given."""
+
+    value: Expr
+
+
+class MovingOption(Node):
+    """``moving body [except root translation]`` (``kind`` "body"), ``moving chain
+    FROM to TO`` (``kind`` "chain", ``start`` the upper joint, ``end`` the lower) or
+    ``moving root translation`` (``kind`` "root")."""
+
+    kind: Literal["body", "chain", "root"]
+    root_translation: bool = True
+    start: Ident | None = None
+    end: Ident | None = None
+
+
+ConstraintOption = Union[WeightOption, MovingOption]
+
+
+class PlantDecl(Node):
+    """``plant TARGET from T to T``: the target keeps its position at the start."""
+
+    target: Ident
+    interval: Interval
+    options: list[ConstraintOption]
+
+
+class PinDecl(Node):
+    """``pin TARGET at POINT from T to T``: the target is held at ``point``."""
+
+    target: Ident
+    point: Point
+    interval: Interval
+    options: list[ConstraintOption]
+
+
+class ReachDecl(Node):
+    """``reach TARGET to POINT (at T | from T to T) [orient AXIS ANGLE]``."""
+
+    target: Ident
+    point: Point
+    when: Union[AtTime, Interval]
+    orientation: Orientation | None
+    options: list[ConstraintOption]
+
+
+class FloorDecl(Node):
+    """``floor A, B, ... [from T to T]``: every target keeps y >= 0 (``interval``
+    None: over the whole motion)."""
+
+    targets: list[Ident]
+    interval: Interval | None
+    options: list[ConstraintOption]
+
+
+ConstraintDecl = Union[PlantDecl, PinDecl, ReachDecl, FloorDecl]
+
+MotionItem = Union[DurationDecl, LoopDecl, InterpolateDecl, KeyDecl, RateDecl, ChannelsDecl, FramesDecl, FromDecl, PlantDecl, PinDecl, ReachDecl, FloorDecl]
 
 
 class MotionDecl(Node):

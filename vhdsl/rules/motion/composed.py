@@ -7,25 +7,27 @@ from typing import Iterator
 
 
 def composed_motions(ctx):
-    """(checked motion, its ComposedMotionIR) for every composed motion the file declares,
-    lowered once per file."""
+    """(checked motion, its lowered motion) for every composed motion the file declares,
+    lowered once per file: a ComposedMotionIR, or a DisplacedMotionIR when constraints
+    edit the composition."""
     motions = [m for m in ctx.motions() if m.composition is not None]
     if not motions:
         return []
-    key = ("composed-model",)
-    if key not in ctx._models:
-        from vhdsl.ir.model import Model
+    from vhdsl.ir.model import solved_model
 
-        ctx._models[key] = Model(ctx.program)
-    model = ctx._models[key]
+    model = solved_model(ctx.program)  # constrained ones are solved once, for every rule
     return [(m, model.motion(m.name)) for m in motions]
 
 
 def operations(motion) -> Iterator:
-    """Every composed node of a ComposedMotionIR, outermost first."""
+    """Every composed node of a ComposedMotionIR, outermost first (through constrained
+    motions too: a DisplacedMotionIR's composed source is walked)."""
     from vhdsl.ir.compose import ComposedMotionIR
+    from vhdsl.ir.displacement import DisplacedMotionIR
 
-    if isinstance(motion, ComposedMotionIR):
+    if isinstance(motion, DisplacedMotionIR):
+        yield from operations(motion.base)
+    elif isinstance(motion, ComposedMotionIR):
         yield motion
         for operand in motion.operands:
             yield from operations(operand)

@@ -74,7 +74,7 @@ class FootSliding(Rule):
             yield self.diagnostic(
                 f"`{skeleton.site_names[site]}` slides {number(slide * 100, 1)} cm over the floor between {number(start, 2)} s and "
                 f"{number(end, 2)} s of `{motion.name}`, while it touches it",
-                motion.expression or checked.span,
+                getattr(motion, "expression", None) or checked.span,
                 label="made here",
                 help="match the stride to the steps (`stride`), blend clips of one gait and phase, or crossfade where the support changes",
             )

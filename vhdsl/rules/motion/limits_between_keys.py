@@ -38,8 +38,9 @@ class LimitsBetweenKeys(Rule):
     ```
 
     ## Fix
-    Add a key where the curve overshoots, or use `linear` interpolation for that DOF's
-    motion.
+    Add a key where the curve overshoots, use `linear` interpolation for that DOF's
+    motion, or derive a constrained motion (`from NAME`): the solver keeps every DOF
+    inside its limits at every frame.
     """
 
     code = "VH422"
@@ -48,9 +49,9 @@ class LimitsBetweenKeys(Rule):
     summary = "a DOF that leaves its limits between keys or frames"
 
     def check(self, ctx):
-        from vhdsl.ir.model import Model
+        from vhdsl.ir.model import solved_model
 
-        model = Model(ctx.program)
+        model = solved_model(ctx.program)
         for motion in ctx.motions():
             if motion.duration <= 0:
                 continue
@@ -90,7 +91,7 @@ class LimitsBetweenKeys(Rule):
             span,
             label="the interpolation from this key leaves the limits",
             labels=labels,
-            help="add a key where it overshoots, or interpolate linearly",
+            help="add a key where it overshoots, interpolate linearly, or derive a constrained motion (`from`), which stays inside the limits",
         )
 
 
