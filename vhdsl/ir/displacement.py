@@ -18,11 +18,18 @@ by level until C holds. Here:
    frame and no DOF leaves its limits, at the latest at the level whose knot spacing
    reaches the frame spacing (plus :data:`EXTRA_PASSES` passes at that level).
 
-⊖ / ⊕: a DOF of this language is a rotation about one fixed axis (or a translation
-along one), so its unit quaternion is (cos q/2, sin q/2 · a) and the log of the
-relative rotation q_new ⊖ q_old is (q_new − q_old)/2 · a: the displacement of a rotation
-DOF in the quaternion log is its angle difference, and ⊕ adds it back. Translations are
-displaced directly. ω is a cubic B-spline, so m ⊕ ω is C² wherever m is.
+⊖ / ⊕ (:class:`Tangent`): the displacement of a joint's orientation lives in the log of
+the quaternion, the paper's ⊖/⊕ on S³. A joint with three orthogonal rotation DOFs (a
+ball joint: shoulder, hip, vertebra) is displaced as one orientation: R_new ⊖ R_old =
+log(R_oldᵀ R_new), a rotation vector in the joint's frame, whose components along the
+joint's three axes are the displacement's coordinates for its DOFs, and R ⊕ v =
+R · exp(v), decomposed back into the DOFs (on the branch that continues them). A joint
+with one rotation DOF turns about one fixed axis, so its unit quaternion is
+(cos q/2, sin q/2 · a) and the log of the relative rotation is (q_new − q_old)/2 · a:
+its displacement in the quaternion log is the angle difference, and ⊕ adds it back
+(so do joints of two rotation DOFs, whose orientations are not closed under the
+exponential). Translations are displaced directly. ω is a cubic B-spline and exp and
+the decomposition are smooth away from gimbal lock, so m ⊕ ω is C² wherever m is.
 
 The result is a :class:`DisplacedMotionIR`, a :class:`~vhdsl.ir.motion.MotionIR` that
 samples as m(t) ⊕ ω(t) (within the limits: a value is never outside them) and exposes
@@ -38,6 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vhdsl.diagnostics import Label, diagnostic
+from vhdsl.ir import rotations as rot
 from vhdsl.ir import sampling
 from vhdsl.ir.ik import Solver, Task
 from vhdsl.ir.motion import MotionIR, Track
@@ -121,6 +129,67 @@ class Displacement:
         return out
 
 
+# ---------------------------------------------------------------------------- ⊖ and ⊕
+
+
+def _log(matrices: np.ndarray) -> np.ndarray:
+    """Rotation vectors (…, 3) of rotation matrices (…, 3, 3): the log of the unit
+    quaternion times two, taken on the hemisphere w ≥ 0 (angles in [0, π])."""
+    q = rot.matrix_to_quaternion(matrices)
+    q = np.where(q[..., :1] < 0.0, -q, q)
+    s = np.linalg.norm(q[..., 1:], axis=-1, keepdims=True)
+    angle = 2.0 * np.arctan2(s, q[..., :1])
+    # angle / s → 2 as s → 0 (the series of 2·atan(s)/s), so small rotations stay exact
+    scale = np.where(s > 1e-12, angle / np.where(s > 1e-12, s, 1.0), 2.0)
+    return scale * q[..., 1:]
+
+
+def _exp(vectors: np.ndarray) -> np.ndarray:
+    """Rotation matrices (…, 3, 3) of rotation vectors (…, 3)."""
+    angle = np.linalg.norm(vectors, axis=-1, keepdims=True)
+    half = 0.5 * angle
+    # sin(θ/2)/θ → 1/2 as θ → 0
+    scale = np.where(angle > 1e-12, np.sin(half) / np.where(angle > 1e-12, angle, 1.0), 0.5)
+    q = np.concatenate([np.cos(half), scale * vectors], axis=-1)
+    return rot.quaternion_to_matrix(q)
+
+
+class Tangent:
+    """⊖ and ⊕ of one skeleton's poses (see the module docstring): ``minus(q, q_ref)``
+    is the displacement ω (N, D) with ``plus(q_ref, ω)`` = q; ``plus`` clips nothing.
+    ``balls`` are the joints displaced as one orientation: (DOF indices (3,), axes
+    (3, 3)), every other DOF is displaced by its value."""
+
+    def __init__(self, skeleton):
+        self.balls = []
+        for joint in skeleton.joints:
+            dofs = [d for d in joint.dofs if skeleton.dof_kind[d] == "rotation"]
+            if len(dofs) != 3:
+                continue
+            axes = np.array(skeleton.dof_axis[dofs], dtype=float)
+            if np.allclose(axes @ axes.T, np.eye(3), atol=1e-12):
+                self.balls.append((np.array(dofs), axes))
+
+    def minus(self, q: np.ndarray, reference: np.ndarray) -> np.ndarray:
+        out = q - reference
+        for dofs, axes in self.balls:  # a loop over ball joints, not frames
+            relative = np.swapaxes(rot.dof_rotation(axes, reference[:, dofs]), -1, -2) @ rot.dof_rotation(axes, q[:, dofs])
+            out[:, dofs] = _log(relative) @ axes.T  # the rotation vector's coordinates on the joint's axes
+        return out
+
+    def plus(self, reference: np.ndarray, omega: np.ndarray) -> np.ndarray:
+        out = reference + omega
+        for dofs, axes in self.balls:
+            w = omega[:, dofs]
+            rows = np.flatnonzero(np.any(w != 0.0, axis=1))  # elsewhere the sum is exact
+            if not len(rows):
+                continue
+            turned = rot.dof_rotation(axes, reference[rows][:, dofs]) @ _exp(w[rows] @ axes)
+            # The branch nearest the per-angle sum continues the DOFs' own path.
+            out[np.ix_(rows, dofs)] = rot.euler_from_matrix(turned, axes, None, out[rows][:, dofs])
+        return out
+
+
 # ---------------------------------------------------------------------------- the motion
 
 
@@ -139,7 +208,8 @@ class DisplacedMotionIR(MotionIR):
     def values_at(self, t: np.ndarray) -> np.ndarray:
         t = np.asarray(t, dtype=float).ravel()
         folded = sampling.motion_time(t, self.duration, self.loop)
-        values = self.base.values_at(t) + self.displacement(folded)
+        tangent = self.problem.tangent if self.problem is not None else Tangent(self.skeleton)
+        values = tangent.plus(self.base.values_at(t), self.displacement(folded))
         limits = self.skeleton.dof_limits
         values = np.clip(values, limits[:, 0], limits[:, 1])
         if self.problem is not None and len(t):
@@ -166,6 +236,7 @@ class _Problem:
         self.rate = count / self.duration if self.duration > 0 else rate
         self.times = np.arange(count + (0 if self.loop else 1)) / self.rate
         self.solver = Solver(sk)
+        self.tangent = Tangent(sk)
         self.tasks = [self._task(c) for c in self.constraints]
 
     def _point(self, name: str, kind: str) -> tuple[int, np.ndarray]:
@@ -304,7 +375,8 @@ def solve(base: MotionIR, constraints, name: str, span, rate: float | None = Non
     h = duration / COARSE_INTERVALS
     extra = 0
     while True:
-        q_now = q_base + displacement(times)
+        omega = displacement(times)
+        q_now = problem.tangent.plus(q_base, omega)
         outside = ((q_now < lo[None] - LIMIT_SLACK) | (q_now > hi[None] + LIMIT_SLACK)).any(axis=1)
         rows = np.flatnonzero(constrained | outside)
         if len(rows) == 0:
@@ -319,12 +391,13 @@ def solve(base: MotionIR, constraints, name: str, span, rate: float | None = Non
             extra += 1
             if extra > EXTRA_PASSES:
                 break
-        residual = result.q - q_now[rows]
+        # What is left, in ω's coordinates: the IK pose ⊖ the source, less ω so far.
+        residual = problem.tangent.minus(result.q, q_base[rows]) - omega[rows]
         level = fit_level(times[rows], residual, max(h, finest * 0.5), duration, problem.loop)
         levels.append(level)
         displacement = Displacement(tuple(levels), D)
         h /= 2.0
-    q_final = np.clip(q_base + displacement(times), lo, hi)
+    q_final = np.clip(problem.tangent.plus(q_base, displacement(times)), lo, hi)
     diagnostics = _diagnose(problem, q_final, name, span)
     # The track lists the DOFs that move: the source's and those the displacement moves.
     moved = np.zeros(D, dtype=bool)
@@ -393,4 +466,4 @@ def _diagnose(problem: _Problem, q: np.ndarray, name: str, span) -> list:
     return out
 
 
-__all__ = ["DisplacedMotionIR", "Displacement", "Level", "fit_level", "solve", "DEFAULT_RATE", "SOLVE_TOLERANCE"]
+__all__ = ["DisplacedMotionIR", "Displacement", "Level", "Tangent", "fit_level", "solve", "DEFAULT_RATE", "SOLVE_TOLERANCE"]
