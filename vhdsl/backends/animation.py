@@ -207,7 +207,10 @@ def animate(motion, fps: float | None = None) -> MotionKeys:
         has_translation = any(kinds[d] == "translation" for d in dofs)
         plans.append((joint, times, has_rotation, has_translation))
 
-    if motion.rate is not None and motion.interpolation != "step" and duration > 0.0 and plans:
+    # A frame table (its channels sampled at `rate`): linear between its frames. A
+    # constrained motion has a solving rate too but is not linear between its grid
+    # frames (vhdsl.ir.displacement): it is sampled and refined like any other.
+    if motion.rate is not None and motion.channels is not None and motion.interpolation != "step" and duration > 0.0 and plans:
         return _dense_keys(motion, skeleton, poses, plans, dof_times, duration, fps, height)
 
     # A composed motion (vhdsl.ir.compose) is tried too: its candidate keys are its
