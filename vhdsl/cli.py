@@ -155,10 +155,11 @@ def analyze_path(path: str, params, stdin: tuple[str, str] | None = None):
 def _solved(program, diagnostics, sources):
     """Constraints that cannot be met are errors of `check` too (the solver runs when a
     motion is derived or constrained)."""
-    if program is not None and any(m.constraints for m in program.motions.values()):
-        from vhdsl.ir.model import solve_diagnostics
+    if program is not None:
+        from vhdsl.ir.model import needs_solving, solve_diagnostics
 
-        diagnostics = solve_diagnostics(program, diagnostics)
+        if needs_solving(program):
+            diagnostics = solve_diagnostics(program, diagnostics)
     return program, diagnostics, sources
 
 

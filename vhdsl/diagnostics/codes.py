@@ -113,6 +113,11 @@ _TABLE = [
          "## Why\nThe solver would trade one against the other and meet neither.\n"
          "## Example\n```vh\npin l_talocrural at (0.1, 0.08, 0) m from 0 s to 2 s\npin l_talocrural at (0.1, 0.08, 0.5) m from 1 s to 3 s\n```\n"
          "## Fix\nMake the intervals disjoint, or give the goals that can both hold."),
+    Code("VH437", "constraint.no-image", E, "a constraint of a retargeted motion whose site or joint has no image on the target skeleton",
+         "## What it does\nReports a `retarget(M)` of a constrained motion M where a site or joint that one of M's constraints names (its target, anchor or `moving chain`) has no corresponding name on the skeleton the motion is moved to.\n"
+         "## Why\nThe constraints are solved again on the target skeleton; one that names nothing there would be dropped silently.\n"
+         "## Example\n```vh\nmotion walk_robot of Robot { from retarget(walk_planted) }   // Robot has no `l_talocrural`\n```\n"
+         "## Fix\nMap the name: `retarget(walk_planted, ankle_l = l_talocrural)` (TARGET = SOURCE)."),
     # -- formats in and out
     # -- import of BVH (VH601-VH629)
     Code("VH601", "import.bvh-syntax", E, "a BVH hierarchy with something BVH does not allow at that point"),

@@ -70,7 +70,7 @@ OTHER_KEYWORDS = (
     "once", "interpolate", "key", "rate", "channels", "frames",
     # the motion algebra (`from EXPR`)
     "from", "then", "crossfade", "carry", "speed", "trim", "to", "offset", "repeat",
-    "stride", "reverse", "blend", "layer", "weight", "relative", "mask", "on",
+    "stride", "reverse", "blend", "layer", "weight", "relative", "mask", "on", "retarget",
     # constraints (of a keyed, dense or derived motion)
     "plant", "pin", "reach", "floor", "moving", "body", "except", "translation", "chain",
 )

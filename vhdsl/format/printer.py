@@ -526,6 +526,9 @@ class _Printer:
         elif isinstance(node, ast.MaskExpr):
             parts = [f"{self.motion_expr(p.motion)} on {p.joint.value}" for p in node.parts]
             text, own = f"mask({', '.join([self.motion_expr(node.base)] + parts)})", 3
+        elif isinstance(node, ast.RetargetExpr):
+            pairs = [f"{p.target.value} = {p.source.value}" for p in node.pairs]
+            text, own = f"retarget({', '.join([self.motion_expr(node.motion)] + pairs)})", 3
         else:
             text, own = node.name.value, 3
         return f"({text})" if own < level else text

@@ -791,14 +791,80 @@ def mirror(a: MotionIR, *, name: str = "", span: Span | None = None) -> Composed
     return _composed(name or f"{a.name}_mirrored", "mirror", (a,), a.skeleton, a.duration, a.loop, span or a.span, evaluate, trace, by_dof)
 
 
+# ---------------------------------------------------------------------- retargeting
+
+
+def _root_height(skeleton) -> float:
+    """The root's height at rest (m): what the root's translation is scaled by."""
+    return float(skeleton.forward(np.zeros((1, len(skeleton.dofs))), rotations=False).positions[0, 0, 1])
+
+
+def retarget(a: MotionIR, skeleton, joints: dict[str, str], *, name: str = "", span: Span | None = None) -> ComposedMotionIR:
+    """``a`` moved onto ``skeleton`` by ``joints`` (target joint → source joint).
+
+    Each mapped joint takes its source's rotation, as a rotation: copied where both
+    have the same rotation axes in the same order, decomposed into the target's DOFs
+    where the target's are three orthogonal axes (another Euler order), and otherwise
+    axis by axis (the source angle about the same axis; none: 0). The joints' rest frames
+    are taken to agree (H-Anim: all parallel to the world at rest). Translations follow
+    the DOF of the same axis, scaled by the ratio of the roots' rest heights (so a
+    shorter figure's pelvis moves proportionally less). Unmapped DOFs stay at rest."""
+    source = a.skeleton
+    scale = _root_height(skeleton) / _root_height(source) if _root_height(source) > 0 else 1.0
+    plans = []  # (mode, target dofs, source dofs, target axes, source axes, factor)
+    by_dof: dict[int, np.ndarray] = {}
+    times = dof_times(a)
+    for target_name, source_name in joints.items():  # a loop over joints, not frames
+        tj, sj = skeleton.joint_index(target_name), source.joint_index(source_name)
+        for kind in ("rotation", "translation"):
+            t_dofs = [d for d in skeleton.joints[tj].dofs if skeleton.dof_kind[d] == kind]
+            s_dofs = [d for d in source.joints[sj].dofs if source.dof_kind[d] == kind]
+            if not t_dofs or not s_dofs:
+                continue
+            t_axes, s_axes = np.array(skeleton.dof_axis[t_dofs]), np.array(source.dof_axis[s_dofs])
+            union = np.unique(np.concatenate([times.get(d, np.zeros(0)) for d in s_dofs] + [np.zeros(0)]))
+            for d in t_dofs:
+                by_dof[d] = union
+            same = t_axes.shape == s_axes.shape and np.allclose(t_axes, s_axes)
+            ball = len(t_dofs) == 3 and np.allclose(t_axes @ t_axes.T, np.eye(3), atol=1e-12)
+            if kind == "rotation" and not same and ball:
+                plans.append(("euler", np.array(t_dofs), np.array(s_dofs), t_axes, s_axes, 1.0))
+                continue
+            factor = 1.0 if kind == "rotation" else scale
+            pairs = [(t, s) for t, ta in zip(t_dofs, t_axes) for s, sa in zip(s_dofs, s_axes) if np.allclose(ta, sa)]
+            if pairs:
+                plans.append(("copy", np.array([t for t, _ in pairs]), np.array([s for _, s in pairs]), None, None, factor))
+    limits = np.array(skeleton.dof_limits)
+
+    def evaluate(t):
+        q = a.values_at(t)
+        out = np.zeros((len(q), len(skeleton.dofs)))
+        for mode, t_dofs, s_dofs, t_axes, s_axes, factor in plans:
+            if mode == "copy":
+                out[:, t_dofs] = q[:, s_dofs] * factor
+            else:
+                turned = rot.dof_rotation(s_axes, q[:, s_dofs])
+                out[:, t_dofs] = rot.euler_from_matrix(turned, t_axes, limits[t_dofs], np.zeros((len(q), 3)))
+        return out
+
+    def trace(t):
+        return _trace(a, t)
+
+    options = {"joints": dict(joints), "scale": scale}
+    return _composed(name or f"{a.name}_retargeted", "retarget", (a,), skeleton, a.duration, a.loop, span or a.span, evaluate, trace, by_dof, options)
+
+
 # ---------------------------------------------------------------------- lowering
 
 
-def lower_composition(motion, lower) -> ComposedMotionIR:
+def lower_composition(motion, lower, skeleton=None, solve=None) -> ComposedMotionIR:
     """Lower a checked composed motion (``motion.composition``, see
     :class:`vhdsl.semantic.model.Composition`) with ``lower``, which turns a checked
     operand :class:`~vhdsl.semantic.model.Motion` into its ``MotionIR`` (so that each
-    operand is lowered once). The result carries the motion's name and span."""
+    operand is lowered once). The result carries the motion's name and span.
+    ``skeleton(name)`` gives a lowered skeleton (a retarget's target) and
+    ``solve(motion, constraints, span)`` solves the constraints a retarget carries over
+    (:func:`vhdsl.ir.displacement.solve`, its diagnostics kept by the caller)."""
 
     def build(node, top: bool):
         if node.operation == "motion":
@@ -828,6 +894,11 @@ def lower_composition(motion, lower) -> ComposedMotionIR:
             return offset(operands[0], o["shift"], name=name, span=span)
         if kind == "mirror":
             return mirror(operands[0], name=name, span=span)
+        if kind == "retarget":
+            moved = retarget(operands[0], skeleton(motion.skeleton.name), o["joints"], name=name, span=span)
+            if o["constraints"] and solve is not None:
+                return solve(moved, o["constraints"], node.span)
+            return moved
         raise CompositionError(f"unknown operation {kind!r}")
 
     result = build(motion.composition, True)

@@ -66,15 +66,25 @@ class Model:
         if motion.composition is not None:
             from vhdsl.ir.compose import lower_composition
 
-            cached = lower_composition(motion, self._lower)
+            cached = lower_composition(motion, self._lower, self.skeleton, lambda moved, constraints, span: self._carried(motion, moved, constraints, span))
         else:
             cached = lower_motion(motion, self.skeleton(motion.skeleton.name))
         if motion.constraints:
             from vhdsl.ir.displacement import solve
 
-            cached, self._found[id(motion)] = solve(cached, motion.constraints, motion.name, motion.span, motion.solve_rate)
+            cached, found = solve(cached, motion.constraints, motion.name, motion.span, motion.solve_rate)
+            self._found.setdefault(id(motion), []).extend(found)
         self._by_id[id(motion)] = cached
         return cached
+
+    def _carried(self, motion, moved, constraints, span):
+        """Solve the constraints a retarget carries over onto its target skeleton; what
+        the solver reports is kept with ``motion``'s (see :meth:`solve`)."""
+        from vhdsl.ir.displacement import solve
+
+        solved, found = solve(moved, constraints, moved.name, span, None)
+        self._found.setdefault(id(motion), []).extend(found)
+        return solved
 
     def solve(self) -> list:
         """Lower every constrained motion now and return the diagnostics their solving
@@ -82,13 +92,29 @@ class Model:
         that a constraint that cannot be met is an error, not a silent partial result."""
         found: list = []
         for motion in self.program.motions.values():
-            if motion.constraints:
+            if motion.constraints or _retargets_constraints(motion.composition):
                 self._lower(motion)
                 found.extend(self._found.get(id(motion), []))
         return found
 
     def __repr__(self) -> str:
         return f"<vhdsl.Model {self.path!r}: skeletons {self.skeleton_names}, motions {self.motion_names}>"
+
+
+def needs_solving(program: sem.Program) -> bool:
+    """Whether a motion of the program has constraints to solve (its own, or carried
+    over by a retarget)."""
+    return any(m.constraints or _retargets_constraints(m.composition) for m in program.motions.values())
+
+
+def _retargets_constraints(node) -> bool:
+    """Whether a composition moves a constrained motion onto another skeleton (the
+    constraints are then solved again there)."""
+    if node is None:
+        return False
+    if node.operation == "retarget" and node.options.get("constraints"):
+        return True
+    return any(_retargets_constraints(o) for o in node.operands)
 
 
 def _ordered(local: list[str], everything: dict) -> list[str]:

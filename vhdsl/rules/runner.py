@@ -49,10 +49,11 @@ def lint_file(path: str, config: Config, rules=None, text: str | None = None) ->
     rules = rules if rules is not None else [r() for r in all_rules() if config.enabled(r.code)]
     program, diagnostics, sources = analyze(path, text)
     diagnostics = list(diagnostics)
-    if program is not None and any(m.constraints for m in program.motions.values()):
-        from vhdsl.ir.model import solve_diagnostics
+    if program is not None:
+        from vhdsl.ir.model import needs_solving, solve_diagnostics
 
-        diagnostics = solve_diagnostics(program, diagnostics)
+        if needs_solving(program):
+            diagnostics = solve_diagnostics(program, diagnostics)
     if program is not None:
         ctx = Context(program, sources, config, path)
         for rule in rules:

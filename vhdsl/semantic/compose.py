@@ -346,6 +346,84 @@ class CompositionBuilder:
         loop = all(o.loop for o in operands) and len({o.duration for o in operands}) == 1
         return Composition("mask", node.span, operands, options={"joints": joints}, duration=max(o.duration for o in operands), loop=loop)
 
+    def _RetargetExpr(self, node: ast.RetargetExpr) -> Composition | None:
+        """``retarget(M, T = S, ...)``: M's skeleton is the source; joints and sites of
+        one name correspond, each pair maps target T to source S. The constraints of a
+        motion named directly are carried over by the map (and solved again)."""
+        target = self.skeleton
+        refs = references(node.motion)
+        first = self.motions.get(refs[0].name.value) if refs else None
+        if first is None:
+            return self._operands(node.motion) and None  # reports the unknown name
+        source = first.skeleton
+        self.skeleton = source  # the operand is a motion of the source skeleton
+        try:
+            operands = self._operands(node.motion)
+        finally:
+            self.skeleton = target
+        if operands is None:
+            return None
+
+        def names(skeleton):
+            return {j.name for j in skeleton.joints} | {site.name for site in skeleton.sites}
+
+        source_names, target_names = names(source), names(target)
+        pairs: dict[str, str] = {n: n for n in target_names & source_names}
+        for pair in node.pairs:
+            for ident, skeleton, known in ((pair.target, target, target_names), (pair.source, source, source_names)):
+                if ident.value not in known:
+                    self.error(
+                        "VH101",
+                        f"skeleton `{skeleton.name}` has no joint or site `{ident.value}`",
+                        ident.span,
+                        help=did_you_mean(ident.value, sorted(known)) or f"a retarget pair is TARGET = SOURCE: a joint of `{target.name}` = a joint of `{source.name}`",
+                    )
+            pairs[pair.target.value] = pair.source.value
+        if self.failed:
+            return None
+        joint_names = {j.name for j in target.joints}
+        joints = {t: s for t, s in pairs.items() if t in joint_names and source.joint(s) is not None}
+        sites = {t: s for t, s in pairs.items() if t not in joint_names}
+        (a,) = operands
+        constraints = []
+        if a.operation == "motion" and a.motion.constraints:
+            constraints = self._mapped_constraints(a.motion.constraints, pairs, node)
+            if constraints is None:
+                return None
+        options = {"source": source.name, "joints": joints, "sites": sites, "constraints": constraints}
+        return Composition("retarget", node.span, [a], options=options, duration=a.duration, loop=a.loop)
+
+    def _mapped_constraints(self, constraints, pairs: dict[str, str], node):
+        """The source motion's constraints with every name replaced by its image on the
+        target skeleton (VH437 where a name has none)."""
+        import dataclasses
+
+        image = {s: t for t, s in sorted(pairs.items(), reverse=True)}  # source -> target
+        out = []
+        for c in constraints:
+            missing = [n for n in [c.target, c.anchor, *[x for chain in c.chains for x in chain]] if n is not None and n not in image]
+            if missing:
+                self.error(
+                    "VH437",
+                    f"`{missing[0]}`, which a constraint of the retargeted motion holds, has no image on skeleton `{self.skeleton.name}`",
+                    node.span,
+                    labels=[Label(c.span, "this constraint")],
+                    help=f"map it: `retarget(..., TARGET_NAME = {missing[0]})`",
+                )
+                continue
+            kind_of = lambda n: "joint" if self.skeleton.joint(n) is not None else "site"  # noqa: E731
+            out.append(
+                dataclasses.replace(
+                    c,
+                    target=image[c.target],
+                    target_kind=kind_of(image[c.target]),
+                    anchor=image[c.anchor] if c.anchor is not None else None,
+                    anchor_kind=kind_of(image[c.anchor]) if c.anchor is not None else None,
+                    chains=[(image[u], image[l]) for u, l in c.chains],
+                )
+            )
+        return None if self.failed else out
+
     def _SpeedExpr(self, node: ast.SpeedExpr) -> Composition | None:
         operands = self._operands(node.motion)
         factor = self._fraction(node.factor, "a speed factor")

@@ -472,8 +472,23 @@ class MaskExpr(Node):
     parts: list[MaskPart]
 
 
-MotionExpr = Union[MotionRef, SequenceExpr, MirrorExpr, ReverseExpr, SpeedExpr, TrimExpr, OffsetExpr, RepeatExpr, BlendExpr, LayerExpr, MaskExpr]
-for _node in (SequenceExpr, MirrorExpr, ReverseExpr, SpeedExpr, TrimExpr, OffsetExpr, RepeatExpr, BlendItem, LayerExpr, MaskPart, MaskExpr):
+class RetargetPair(Node):
+    """``TARGET = SOURCE`` in a retarget: the target skeleton's joint (or site)
+    ``target`` takes the motion of the source's ``source``."""
+
+    target: Ident
+    source: Ident
+
+
+class RetargetExpr(Node):
+    """``retarget(M, TARGET = SOURCE, ...)``: M moved onto another skeleton."""
+
+    motion: "MotionExpr"
+    pairs: list[RetargetPair]
+
+
+MotionExpr = Union[MotionRef, SequenceExpr, MirrorExpr, ReverseExpr, SpeedExpr, TrimExpr, OffsetExpr, RepeatExpr, BlendExpr, LayerExpr, MaskExpr, RetargetExpr]
+for _node in (SequenceExpr, MirrorExpr, ReverseExpr, SpeedExpr, TrimExpr, OffsetExpr, RepeatExpr, BlendItem, LayerExpr, MaskPart, MaskExpr, RetargetExpr):
     _node.model_rebuild()
 del _node
 

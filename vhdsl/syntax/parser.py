@@ -378,6 +378,14 @@ class _Builder:
         motion, joint = children
         return _make(ast.MaskPart, span=self._span(meta), motion=motion, joint=self._ident(joint))
 
+    def retarget_pair(self, meta, children):
+        target, source = children
+        return _make(ast.RetargetPair, span=self._span(meta), target=self._ident(target), source=self._ident(source))
+
+    def retarget_expr(self, meta, children):
+        motion, *pairs = children
+        return _make(ast.RetargetExpr, span=self._span(meta), motion=motion, pairs=pairs)
+
     # -- constraints
     def at_time(self, meta, children):
         return _make(ast.AtTime, span=self._span(meta), time=children[0])

@@ -76,7 +76,7 @@ motion edited of Arm {
 }
 
 motion edited_composition of Arm {
-  from mirror reach then captured crossfade 0.2 s
+  from mirror reach then retarget(captured, l_elbow = l_elbow) crossfade 0.2 s
   rate 60 Hz
   pin l_wrist_site at l_elbow + (0, -25 cm, 0) from 10 % to 20 %
 }
