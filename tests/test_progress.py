@@ -44,3 +44,38 @@ def test_nothing_is_drawn_before_the_delay_or_off_a_terminal(monkeypatch):
     with Progress("importing x.bvh", stream=pipe):
         time.sleep(0.15)
     assert pipe.getvalue() == ""
+
+
+def test_vhc_compile_draws_its_bar_on_a_terminal_stderr_only(monkeypatch, tmp_path, capsys):
+    """On a terminal the compile shows its stages on stderr (here from the start:
+    DELAY 0), erases the bar before each line it prints, and the output is the same
+    bytes as without a terminal; `-o -` keeps the bar out of the document."""
+    import sys
+
+    from tests.conftest import ROOT
+    from vhdsl.cli import main
+
+    walk = ROOT / "examples" / "walk.vh"
+    assert main(["compile", str(walk), "-o", str(tmp_path / "plain.x3d")]) == 0
+    assert "vhc: compiling" not in capsys.readouterr().err  # not a terminal: no bar
+    monkeypatch.setattr(progress_module, "DELAY", 0.0)
+    monkeypatch.delenv("VHC_NO_PROGRESS", raising=False)
+    slow = progress_module.Progress.step
+
+    def step(self, stage=""):  # each stage takes long enough for the bar to be drawn
+        time.sleep(0.15)
+        slow(self, stage)
+
+    monkeypatch.setattr(progress_module.Progress, "step", step)
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    assert main(["compile", str(walk), "-o", str(tmp_path / "bar.x3d")]) == 0
+    assert main(["compile", str(walk), "-o", "-", "--target", "x3d"]) == 0
+    err = terminal.getvalue()
+    assert "vhc: compiling walk.vh [" in err and "] writing x3d " in err and "] saving " in err
+    # every printed line starts on an erased line, never after a bar
+    for line in err.split("\n")[:-1]:
+        assert "vhc: wrote" not in line or line.rsplit("\r\x1b[2K", 1)[-1].startswith("vhc: wrote"), line
+    assert (tmp_path / "bar.x3d").read_bytes() == (tmp_path / "plain.x3d").read_bytes()
+    document = capsys.readouterr().out
+    assert document.startswith("<?xml") and "compiling" not in document and "\x1b" not in document

@@ -109,6 +109,27 @@ def stdin_argument(parser) -> None:
     )
 
 
+#: Length units of a file format that has none (BVH), for ``--unit``: the importers'
+#: :data:`vhdsl.importers.LENGTH_UNITS`, repeated so that ``vhc --help`` imports nothing.
+IMPORT_UNITS = ("cm", "mm", "m", "in")
+
+
+def import_arguments(parser, default_unit: str | None = "cm") -> None:
+    """``--unit`` and ``--lenient``: how a command reads a .bvh (the file itself or a
+    used one), the same two choices as `vhc import`. ``default_unit`` None leaves
+    the choice to the configuration (`vhc lint`: ``import-unit``)."""
+    shown = default_unit or "the configuration's import-unit, else cm"
+    parser.add_argument("--unit", choices=IMPORT_UNITS, default=default_unit, help=f"the length unit of a .bvh file's numbers; BVH has none (default: {shown})")
+    parser.add_argument("--lenient", action="store_true", default=None, help="accept a .bvh whose frame count disagrees with its rows, with a warning")
+
+
+def import_options(args):
+    """The :class:`vhdsl.importers.ImportOptions` that :func:`import_arguments` gave."""
+    from vhdsl.importers import ImportOptions
+
+    return ImportOptions(unit=getattr(args, "unit", None) or "cm", lenient=bool(getattr(args, "lenient", False)))
+
+
 def read_stdin(args) -> tuple[str, str]:
     """(the name standard input goes by, its text), read once."""
     return (getattr(args, "stdin_filename", None) or "<stdin>"), sys.stdin.read()
@@ -134,9 +155,11 @@ def find_files(paths: list[str]):
         raise UsageError(str(error)) from None
 
 
-def analyze_path(path: str, params, stdin: tuple[str, str] | None = None):
+def analyze_path(path: str, params, stdin: tuple[str, str] | None = None, import_options=None):
     """Check one file: (Program | None, diagnostics, sources); a missing file is VH901.
-    ``-`` is standard input, given as ``stdin`` = (name, text)."""
+    ``-`` is standard input, given as ``stdin`` = (name, text). ``import_options``
+    (:class:`vhdsl.importers.ImportOptions`) apply to every foreign file read: the
+    file itself when it is a .bvh, and any used one."""
     from pathlib import Path
 
     from vhdsl.diagnostics.codes import cannot_read
@@ -146,26 +169,32 @@ def analyze_path(path: str, params, stdin: tuple[str, str] | None = None):
         from vhdsl.semantic import analyze_text
 
         name, text = stdin if stdin is not None else ("<stdin>", "")
-        return analyze_text(text, name, params)
+        return analyze_text(text, name, params, import_options)
     if not Path(path).is_file():
         return None, [cannot_read(path, IsADirectoryError() if Path(path).is_dir() else None)], {}
-    return analyze_file(path, params)
+    return analyze_file(path, params, import_options)
 
 
-def load_model(path: str, params, fmt: str = "text", stdin: tuple[str, str] | None = None):
+def load_model(path: str, params, fmt: str = "text", stdin: tuple[str, str] | None = None, import_options=None, progress=None):
     """Check one file and lower it for the IR: ``(Model, EXIT_OK)``, or ``(None, exit
     status)`` when it could not be read or has errors.
 
     The diagnostics are printed in ``fmt`` on stderr either way, warnings included,
-    so a command that goes on to use the model has already reported them.
+    so a command that goes on to use the model has already reported them (with the
+    ``progress`` bar, a :class:`vhdsl.progress.Progress`, erased meanwhile).
     """
-    program, diagnostics, sources = analyze_path(path, params, stdin)
+    from contextlib import nullcontext
+
+    program, diagnostics, sources = analyze_path(path, params, stdin, import_options)
     status = exit_for(diagnostics)
+    quiet = progress.paused() if progress is not None else nullcontext()
     if program is None or status != EXIT_OK:
-        print_diagnostics(diagnostics, sources, fmt)
+        with quiet:
+            print_diagnostics(diagnostics, sources, fmt)
         return None, status
     if diagnostics:
-        print_diagnostics(diagnostics, sources, fmt)
+        with quiet:
+            print_diagnostics(diagnostics, sources, fmt)
     from vhdsl.ir.model import Model
 
     return Model(program, diagnostics, sources), EXIT_OK

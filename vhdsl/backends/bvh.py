@@ -1,5 +1,7 @@
 """BVH (Biovision Hierarchy) from the IR: a skeleton and one motion as a HIERARCHY
-and a MOTION table, in centimetres and degrees.
+and a MOTION table, in degrees and centimetres (or the ``unit`` asked for: BVH itself
+has none, and `vhc import --unit` reads the same four, so a file imported in metres
+and written in metres comes back with its own numbers).
 
 What each joint becomes (docs/backends.md#bvh has the user's version):
 
@@ -39,7 +41,9 @@ from vhdsl.backends.local import local_transforms
 from vhdsl.diagnostics import Diagnostic, diagnostic
 from vhdsl.ir.rotations import euler_from_matrix
 
-CM = 100.0  # BVH lengths are written in centimetres
+#: Length units a BVH can be written in, in metres (the importer's --unit choices).
+UNITS = {"cm": 0.01, "mm": 0.001, "m": 1.0, "in": 0.0254}
+DEFAULT_UNIT = "cm"
 DECIMALS = 10
 DEFAULT_FPS = 30.0
 AXES = ("x", "y", "z")
@@ -58,11 +62,11 @@ class JointPlan:
     """How one joint is written: ``channels`` [(BVH name, column recipe)]; ``exact``
     whether the channels are its DOFs one to one."""
 
-    def __init__(self, skeleton, j: int):
+    def __init__(self, skeleton, j: int, scale: float = 1.0 / UNITS[DEFAULT_UNIT]):
         joint = skeleton.joints[j]
         self.index = j
         self.name = joint.original or joint.name
-        self.offset = np.asarray(joint.offset) * CM
+        self.offset = np.asarray(joint.offset) * scale
         kinds = [skeleton.dof_kind[d] for d in joint.dofs]
         axes = [_axis_index(np.asarray(skeleton.dof_axis[d])) for d in joint.dofs]
         ordered = all(not (kinds[i] == "translation" and "rotation" in kinds[:i]) for i in range(len(kinds)))
@@ -133,8 +137,9 @@ def dense_frames(motion) -> np.ndarray | None:
     return out
 
 
-def build_columns(skeleton, plans: list[JointPlan], q: np.ndarray) -> np.ndarray:
-    """The (N, channels) table in BVH units (cm, deg) for poses ``q`` (N, D)."""
+def build_columns(skeleton, plans: list[JointPlan], q: np.ndarray, scale: float = 1.0 / UNITS[DEFAULT_UNIT]) -> np.ndarray:
+    """The (N, channels) table in BVH units (deg, and lengths times ``scale``: 100
+    for centimetres) for poses ``q`` (N, D)."""
     n = q.shape[0]
     total = sum(len(p.channels) for p in plans)
     out = np.empty((n, total))
@@ -152,11 +157,11 @@ def build_columns(skeleton, plans: list[JointPlan], q: np.ndarray) -> np.ndarray
             if kind == "rot":
                 out[:, column] = q[:, recipe[1]] * (recipe[2] * degrees)
             elif kind == "pos":
-                out[:, column] = q[:, recipe[1]] * (recipe[2] * CM) + recipe[3]
+                out[:, column] = q[:, recipe[1]] * (recipe[2] * scale) + recipe[3]
             elif kind == "zero":
                 out[:, column] = 0.0
             elif kind == "baked-pos":
-                out[:, column] = translations[:, recipe[1]] * CM
+                out[:, column] = translations[:, recipe[1]] * scale
             else:
                 out[:, column] = euler[:, recipe[1]] * degrees
             column += 1
@@ -186,11 +191,15 @@ def _number(value: float) -> str:
     return "0" if float(text) == 0.0 else text
 
 
-def emit(skeleton, motions, *, fps: float | None = None, report=None) -> str:
+def emit(skeleton, motions, *, fps: float | None = None, report=None, unit: str = DEFAULT_UNIT) -> str:
     """The BVH text of ``skeleton`` and the first of ``motions`` (its rest pose, one
-    frame, when there is none). ``report`` receives the VH701/VH702 diagnostics."""
+    frame, when there is none), lengths in ``unit`` (:data:`UNITS`). ``report``
+    receives the VH701/VH702 diagnostics."""
+    if unit not in UNITS:
+        raise ValueError(f"a BVH length unit is one of {', '.join(UNITS)}, not {unit!r}")
+    scale = 1.0 / UNITS[unit]
     report = report or (lambda d: None)
-    plans = [JointPlan(skeleton, j) for j in range(len(skeleton.joints))]
+    plans = [JointPlan(skeleton, j, scale) for j in range(len(skeleton.joints))]
     children: dict[int, list[int]] = {}
     for j in range(1, len(skeleton.joints)):
         children.setdefault(int(skeleton.parents[j]), []).append(j)
@@ -211,7 +220,7 @@ def emit(skeleton, motions, *, fps: float | None = None, report=None) -> str:
         for child in children.get(j, []):
             write(child, depth + 1)
         if j not in children and sites_of.get(j):
-            end = np.asarray(sites_of[j][0].offset) * CM
+            end = np.asarray(sites_of[j][0].offset) * scale
             lines.extend([f"{pad}\tEnd Site", f"{pad}\t{{", f"{pad}\t\tOFFSET {' '.join(_number(v) for v in end)}", f"{pad}\t}}"])
         lines.append(f"{pad}}}")
 
@@ -227,7 +236,7 @@ def emit(skeleton, motions, *, fps: float | None = None, report=None) -> str:
         else:
             times, rate = _frame_times(motion, fps)
             q = motion.sample(times=times).values
-    table = build_columns(skeleton, plans, q)
+    table = build_columns(skeleton, plans, q, scale)
     lines += ["MOTION", f"Frames: {q.shape[0]}", f"Frame Time: {_number(1.0 / rate)}"]
     for plan in plans:
         if not plan.exact:
@@ -275,4 +284,4 @@ def _lossy(skeleton, motion, children, sites_of) -> Diagnostic:
     )
 
 
-__all__ = ["dense_frames", "emit", "format_table"]
+__all__ = ["DEFAULT_UNIT", "UNITS", "dense_frames", "emit", "format_table"]

@@ -106,10 +106,10 @@ def emit_model(model, target: str, **options) -> str | bytes:
     return result["value"]
 
 
-def emit_tree(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True, warnings: list | None = None, animation: str = "interpolators") -> str | bytes:
+def emit_tree(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True, warnings: list | None = None, animation: str = "interpolators", unit: str = "cm") -> str | bytes:
     """The text (or, for glTF, bytes) of ``model`` compiled to ``target``. Warnings and
     notes a back end has (MJCF: VH720; X3D 3.3: VH740; BVH: VH701, VH702) are appended to ``warnings`` when
-    it is a list. Raises :class:`SelectionError`, or
+    it is a list. ``unit`` is the length unit of a BVH output (cm, mm, m or in). Raises :class:`SelectionError`, or
     :class:`vhdsl.diagnostics.CompileError` when a name cannot be written."""
     from vhdsl.backends import names
 
@@ -119,7 +119,7 @@ def emit_tree(model, target: str, *, motion=None, all_motions=False, skeleton=No
     if target == "bvh":
         from vhdsl.backends import bvh
 
-        return bvh.emit(sk, motions[:1], fps=fps, report=warnings.append if warnings is not None else None)
+        return bvh.emit(sk, motions[:1], fps=fps, report=warnings.append if warnings is not None else None, unit=unit)
     if check_names and target not in ("gltf", "glb", "mjcf"):  # names there are free text
         problems = names.check_names(sk, motions, prefixed=(target in ("x3d", "x3dv")))
         if problems:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_FAILURE, EXIT_OK, STDIN, analyze_path, exit_for, parse_params, print_diagnostics, read_stdin, stdin_argument
+from vhdsl.cli import EXIT_FAILURE, EXIT_OK, STDIN, analyze_path, exit_for, import_arguments, import_options, parse_params, print_diagnostics, read_stdin, stdin_argument
 
 
 def register(sub) -> None:
@@ -17,6 +17,7 @@ def register(sub) -> None:
     check.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
     check.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
     check.add_argument("-q", "--quiet", action="store_true", help="print nothing when there are no problems")
+    import_arguments(check)
     stdin_argument(check)
     check.set_defaults(handler=run)
 
@@ -29,8 +30,9 @@ def run(args) -> int:
     stdin = read_stdin(args) if STDIN in files else None
     status = EXIT_FAILURE if problems else EXIT_OK
     all_diagnostics, all_sources = list(problems), {}
+    options = import_options(args)
     for path in files:
-        _, diagnostics, sources = analyze_path(path, params, stdin)
+        _, diagnostics, sources = analyze_path(path, params, stdin, options)
         all_diagnostics.extend(diagnostics)
         all_sources.update(sources)
         status = max(status, exit_for(diagnostics))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, check_fps, load_model, parse_params, print_diagnostics, read_stdin, stdin_argument
+from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, check_fps, import_arguments, load_model, parse_params, print_diagnostics, read_stdin, stdin_argument
 
 
 def register(sub) -> None:
@@ -34,6 +34,7 @@ def register(sub) -> None:
     p.add_argument("--bone", choices=["seed", "box", "none"], default="seed", help="segment shape: the seed paper's template bone (default), a box, or none")
     p.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
     p.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
+    import_arguments(p)
     stdin_argument(p)
     p.set_defaults(handler=run)
 
@@ -83,18 +84,35 @@ def run(args) -> int:
 
 
 def _compile_one(args, path: str, output: str, target: str, params, stdin=None) -> int:
-    """Compile one file (``-``: ``stdin``) to ``output`` (``-``: standard output)."""
+    """Compile one file (``-``: ``stdin``) to ``output`` (``-``: standard output), with
+    a progress bar on a terminal when it takes longer than a second (stderr only, so
+    never in the output; :mod:`vhdsl.progress`)."""
+    from pathlib import Path
+
+    from vhdsl.progress import Progress
+
+    shown = (stdin[0] if stdin else "<stdin>") if path == STDIN else Path(path).name
+    with Progress(f"compiling {shown}", stages=3) as progress:
+        progress.stage = "checking"
+        return _compile_steps(args, path, output, target, params, stdin, progress)
+
+
+def _compile_steps(args, path: str, output: str, target: str, params, stdin, progress) -> int:
+    """:func:`_compile_one`'s work: check, emit, write; whatever it prints, it prints
+    with the bar erased (``progress.paused()``)."""
     from pathlib import Path
 
     from vhdsl.backends.targets import SelectionError, emit_model
+    from vhdsl.cli import import_options
 
-    model, status = load_model(path, params, args.format, stdin)
+    model, status = load_model(path, params, args.format, stdin, import_options(args), progress)
     if model is None:
         return status or EXIT_ERRORS
     check_fps(args.fps or 30.0, [model.motion(name).duration for name in model.motion_names])
 
     from vhdsl.diagnostics import CompileError, diagnostic
 
+    progress.step(f"writing {target}")
     warnings: list = []
     try:
         text = emit_model(
@@ -108,18 +126,23 @@ def _compile_one(args, path: str, output: str, target: str, params, stdin=None) 
             x3d_version=args.x3d_version,
             warnings=warnings,
             animation=args.animation,
+            **({"unit": args.unit} if target == "bvh" else {}),
         )
     except SelectionError as error:
         if Path(args.file).is_dir():  # one file of a folder: report it, go on with the rest
-            sys.stderr.write(f"vhc: {path}: {error}\n")
+            with progress.paused():
+                sys.stderr.write(f"vhc: {path}: {error}\n")
             return EXIT_ERRORS
         raise UsageError(str(error)) from None
     except CompileError as error:
-        print_diagnostics(error.diagnostics, {**model.sources, **(error.sources or {})}, args.format)
+        with progress.paused():
+            print_diagnostics(error.diagnostics, {**model.sources, **(error.sources or {})}, args.format)
         return EXIT_ERRORS
 
     if warnings:
-        print_diagnostics(warnings, model.sources, args.format)
+        with progress.paused():
+            print_diagnostics(warnings, model.sources, args.format)
+    progress.step("saving")
     data = text if isinstance(text, bytes) else text.encode("utf-8")
     from vhdsl.files import write_output
 
@@ -128,14 +151,17 @@ def _compile_one(args, path: str, output: str, target: str, params, stdin=None) 
             Path(output).parent.mkdir(parents=True, exist_ok=True)
         write_output(output, data, inputs=[path, *model.sources])
     except OSError as error:
-        print_diagnostics(
-            [diagnostic("VH901", f"cannot write `{output}`: {error.strerror or error}", None, help="choose an output path in a folder you can write")],
-            {},
-            args.format,
-        )
+        with progress.paused():
+            print_diagnostics(
+                [diagnostic("VH901", f"cannot write `{output}`: {error.strerror or error}", None, help="choose an output path in a folder you can write")],
+                {},
+                args.format,
+            )
         return EXIT_FAILURE
+    progress.step()
     if output == STDIN:
         return EXIT_OK
     if args.format == "text" and not Path(args.file).is_dir():
-        sys.stderr.write(f"vhc: wrote {output} ({target})\n")
+        with progress.paused():
+            sys.stderr.write(f"vhc: wrote {output} ({target})\n")
     return EXIT_OK

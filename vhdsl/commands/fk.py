@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_OK, MAX_SAMPLES, MAX_TIME, UsageError, check_fps, load_model, parse_params
+from vhdsl.cli import EXIT_OK, MAX_SAMPLES, MAX_TIME, UsageError, check_fps, import_arguments, import_options, load_model, parse_params
 
 FRAMES = ("world", "body", "local")
 TIME_UNITS = {"": 1.0, "s": 1.0, "ms": 0.001}
@@ -31,6 +31,7 @@ def register(sub) -> None:
     fk.add_argument("--velocity", action="store_true", help="add linear (m/s) and angular (rad/s) velocities")
     fk.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
     fk.add_argument("--format", choices=["json", "csv"], default="json", help="output format (default: json)")
+    import_arguments(fk)
     fk.set_defaults(handler=run)
 
 
@@ -62,7 +63,7 @@ def run(args) -> int:
     check_fps(args.fps)
     times = parse_times(args.times) if args.times is not None else None
 
-    model, status = load_model(args.file, params)
+    model, status = load_model(args.file, params, import_options=import_options(args))
     if model is None:
         return status
 

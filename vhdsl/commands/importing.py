@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, UsageError, exit_for, print_diagnostics
+from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, IMPORT_UNITS, UsageError, exit_for, import_arguments, import_options, print_diagnostics
 
-UNITS = ("cm", "mm", "m", "in")
+UNITS = IMPORT_UNITS
 
 
 def register(sub) -> None:
@@ -26,8 +26,7 @@ def register(sub) -> None:
     )
     command.add_argument("file", metavar="FILE", help="a .bvh file")
     command.add_argument("-o", "--output", metavar="OUT", help="write the .vh here (default: standard output)")
-    command.add_argument("--unit", choices=UNITS, default="cm", help="the length unit of the file's numbers; BVH has none (default: cm)")
-    command.add_argument("--lenient", action="store_true", help="accept a frame count that disagrees with the rows, with a warning")
+    import_arguments(command)
     command.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
     command.set_defaults(handler=run)
 
@@ -36,7 +35,7 @@ def run(args) -> int:
     from pathlib import Path
 
     from vhdsl.diagnostics import diagnostic
-    from vhdsl.importers import ImportOptions, import_text, is_foreign
+    from vhdsl.importers import import_text, is_foreign
 
     if not is_foreign(args.file):
         raise UsageError(f"`{args.file}` is not a file vhc imports (it reads .bvh)")
@@ -47,7 +46,7 @@ def run(args) -> int:
     from vhdsl.progress import Progress
 
     with Progress(f"importing {Path(args.file).name}") as progress:
-        text, diagnostics, sources = import_text(args.file, ImportOptions(unit=args.unit, lenient=args.lenient))
+        text, diagnostics, sources = import_text(args.file, import_options(args))
         progress.step()
         status = exit_for(diagnostics)
         if text is not None and status == EXIT_OK:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import os
 import sys
 
-from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, read_stdin, stdin_argument
+from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, import_arguments, read_stdin, stdin_argument
 
 FORMATS = ["auto", "text", "concise", "json", "github", "sarif"]
 #: Below this many files one process is faster than starting workers.
@@ -43,6 +43,7 @@ def register(sub) -> None:
     lint.add_argument("-q", "--quiet", action="store_true", help="print no summary line")
     lint.add_argument("--exit-zero", action="store_true", help="exit 0 even when findings fail (usage and I/O errors still exit 2)")
     lint.add_argument("--statistics", action="store_true", help="print how many findings each code has, instead of the findings")
+    import_arguments(lint, default_unit=None)
     stdin_argument(lint)
     lint.set_defaults(handler=run)
 
@@ -85,6 +86,10 @@ def run(args) -> int:
             config.strict = True
         if table is not None:
             config.table_override = table
+        if args.unit is not None:
+            config.import_unit = args.unit
+        if args.lenient:
+            config.import_lenient = True
         return config
 
     fmt = args.format

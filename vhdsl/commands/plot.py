@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 import sys
 
-from vhdsl.cli import EXIT_OK, UsageError, load_model, parse_params
+from vhdsl.cli import EXIT_OK, UsageError, import_arguments, import_options, load_model, parse_params
 
 
 def register(sub) -> None:
@@ -30,6 +30,7 @@ def register(sub) -> None:
     p.add_argument("--fps", type=float, metavar="F", help="samples per second of the curve (default: 200, or a frame table's rate)")
     p.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
     p.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
+    import_arguments(p)
     p.set_defaults(handler=run)
 
 
@@ -50,7 +51,7 @@ def run(args) -> int:
     if args.positions and args.dof:
         raise UsageError("--positions plots joints: give --joint, not --dof")
     params = parse_params(args.param)
-    model, status = load_model(args.file, params, args.format)
+    model, status = load_model(args.file, params, args.format, import_options=import_options(args))
     if model is None:
         return status
 

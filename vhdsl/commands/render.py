@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_OK, UsageError, load_model, parse_params
+from vhdsl.cli import EXIT_OK, UsageError, import_arguments, import_options, load_model, parse_params
 
 STILL = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
 MOVING = {".gif": "gif", ".mp4": "mp4"}
@@ -34,6 +34,7 @@ def register(sub) -> None:
     p.add_argument("--fps", type=float, default=15.0, metavar="F", help="frames per second of a .gif/.mp4 (default: 15)")
     p.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
     p.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
+    import_arguments(p)
     p.set_defaults(handler=run)
 
 
@@ -75,7 +76,7 @@ def run(args) -> int:
     if not (0 < args.fps <= 120):
         raise UsageError(f"--fps must be in (0, 120], not {args.fps:g}")
     params = parse_params(args.param)
-    model, status = load_model(args.file, params, args.format)
+    model, status = load_model(args.file, params, args.format, import_options=import_options(args))
     if model is None:
         return status
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_FAILURE, EXIT_OK, UsageError, parse_params, print_diagnostics
+from vhdsl.cli import EXIT_FAILURE, EXIT_OK, UsageError, import_arguments, parse_params, print_diagnostics
 
 
 def register(sub) -> None:
@@ -23,6 +23,7 @@ def register(sub) -> None:
     p.add_argument("--port", type=int, default=0, metavar="N", help="the port (default: any free one)")
     p.add_argument("--no-browser", action="store_true", help="do not open the system's web browser")
     p.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
+    import_arguments(p)
     p.set_defaults(handler=run)
 
 
@@ -53,10 +54,10 @@ def run(args) -> int:
     from vhdsl.viewer.server import Viewer, serve
 
     def check(path):
-        from vhdsl.cli import analyze_path, exit_for
+        from vhdsl.cli import analyze_path, exit_for, import_options
         from vhdsl.ir.model import Model
 
-        program, diagnostics, sources = analyze_path(path, params)
+        program, diagnostics, sources = analyze_path(path, params, None, import_options(args))
         if program is None or exit_for(diagnostics) != EXIT_OK:
             return None, diagnostics, sources
         return Model(program, diagnostics, sources), diagnostics, sources

@@ -31,6 +31,10 @@ IMPORTERS: dict[str, str] = {
 }
 
 
+#: The length units a unitless foreign file (BVH) may be read in (``--unit``).
+LENGTH_UNITS = ("cm", "mm", "m", "in")
+
+
 @dataclass(frozen=True)
 class ImportOptions:
     """Choices the foreign file cannot make itself.
@@ -42,6 +46,10 @@ class ImportOptions:
 
     unit: str = "cm"
     lenient: bool = False
+
+    def __post_init__(self):
+        if self.unit not in LENGTH_UNITS:
+            raise ValueError(f"unit must be one of {', '.join(LENGTH_UNITS)}, not {self.unit!r}")
 
 
 def importer_for(path: str | Path):
@@ -102,4 +110,4 @@ def import_text(path: str | Path, options: ImportOptions | None = None):
     return text, diagnostics, {source.path: source}
 
 
-__all__ = ["IMPORTERS", "ImportOptions", "import_file", "import_source", "import_text", "importer_for", "is_foreign", "read_source"]
+__all__ = ["IMPORTERS", "LENGTH_UNITS", "ImportOptions", "import_file", "import_source", "import_text", "importer_for", "is_foreign", "read_source"]

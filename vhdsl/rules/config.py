@@ -17,6 +17,8 @@ the search, once per folder. In ``vhc.toml`` the keys sit at the top level; in
     exclude = [".*", "build", "dist"]  # globs not walked into (replaces the defaults)
     extend-exclude = ["generated/**"]  # globs added to them
     respect-gitignore = true         # skip what .gitignore ignores (default)
+    import-unit = "cm"               # length unit of the .bvh files linted or used: cm, mm, m, in
+    import-lenient = false           # true: a .bvh frame count off by some rows is a warning
 
     [tool.vhc.per-file-ignores]      # glob (relative to this file's folder) -> selectors
     "motions/falls/*.vh" = ["VH404", "motion"]
@@ -57,7 +59,7 @@ UNSILENCEABLE = ("VH0", "VH9")
 
 KEYS = {
     "table", "target", "select", "ignore", "strict", "tolerances", "severity", "segment-kinds", "joint-kinds",
-    "exclude", "extend-exclude", "per-file-ignores", "respect-gitignore",
+    "exclude", "extend-exclude", "per-file-ignores", "respect-gitignore", "import-unit", "import-lenient",
 }
 #: What a folder walk skips unless ``exclude`` says otherwise (ruff's defaults, for .vh).
 DEFAULT_EXCLUDE = [".*", "node_modules", "__pycache__", "build", "dist"]
@@ -88,6 +90,15 @@ class Config:
     extend_exclude: list[str] = field(default_factory=list)
     per_file_ignores: dict[str, list[str]] = field(default_factory=dict)
     respect_gitignore: bool = True
+    #: How files read by an importer (.bvh) are read; ``vhc lint --unit/--lenient`` win.
+    import_unit: str = "cm"
+    import_lenient: bool = False
+
+    def import_options(self):
+        """These settings as :class:`vhdsl.importers.ImportOptions`."""
+        from vhdsl.importers import ImportOptions
+
+        return ImportOptions(unit=self.import_unit, lenient=self.import_lenient)
 
     @property
     def root(self) -> Path | None:
@@ -290,7 +301,13 @@ def parse_config(data: dict, where: str = "configuration") -> Config:
             for selector in value:
                 check_selector(selector, f"{where}: `{key}`")
             setattr(config, key, list(value))
-    for key, attr in (("strict", "strict"), ("respect-gitignore", "respect_gitignore")):
+    if "import-unit" in data:
+        from vhdsl.importers import LENGTH_UNITS
+
+        if data["import-unit"] not in LENGTH_UNITS:
+            raise ConfigError(f"{where}: `import-unit` must be one of {', '.join(LENGTH_UNITS)}, not `{data['import-unit']}`")
+        config.import_unit = data["import-unit"]
+    for key, attr in (("strict", "strict"), ("respect-gitignore", "respect_gitignore"), ("import-lenient", "import_lenient")):
         if key in data:
             if not isinstance(data[key], bool):
                 raise ConfigError(f"{where}: `{key}` must be true or false")

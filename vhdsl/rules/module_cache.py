@@ -32,7 +32,7 @@ class CachingLoader(semantic_loader.Loader):
             stat = resolved.stat()
         except OSError:
             return super().load(path, display, use_span)
-        key = (resolved, stat.st_mtime_ns, stat.st_size, display)
+        key = (resolved, stat.st_mtime_ns, stat.st_size, display, self.import_options)  # a .bvh reads differently per unit
         hit = _CACHE.get(key)
         if hit is not None:
             loaded, diagnostics, sources = hit
@@ -48,19 +48,20 @@ class CachingLoader(semantic_loader.Loader):
         return loaded
 
 
-def analyze(path: str, text: str | None = None):
+def analyze(path: str, text: str | None = None, import_options=None):
     """:func:`vhdsl.semantic.analyze_file` with cached leaf modules: (Program | None,
     diagnostics, sources). With ``text`` (standard input), that text is checked as the
-    file ``path``: its ``use`` of a relative file resolves from ``path``'s folder."""
+    file ``path``: its ``use`` of a relative file resolves from ``path``'s folder.
+    ``import_options`` say how a .bvh is read (:class:`vhdsl.importers.ImportOptions`)."""
     if text is not None:
-        loader = CachingLoader({})
+        loader = CachingLoader({}, import_options)
         directory = Path(path).parent if not path.startswith("<") else None
         loaded = loader.load_text(text, path, directory)
         return semantic_loader._finish(loader, loaded, path)
     if not Path(path).is_file():
         # The plain loader reports the unreadable file (VH901); rules never reach up
         # into the command line for it.
-        return semantic_loader.analyze_file(path)
-    loader = CachingLoader({})
+        return semantic_loader.analyze_file(path, None, import_options)
+    loader = CachingLoader({}, import_options)
     loaded = loader.load(Path(path), str(path))
     return semantic_loader._finish(loader, loaded, str(path))

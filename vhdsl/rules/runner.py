@@ -47,7 +47,7 @@ def lint_file(path: str, config: Config, rules=None, text: str | None = None) ->
     from vhdsl.rules.module_cache import analyze
 
     rules = rules if rules is not None else [r() for r in all_rules() if config.enabled(r.code)]
-    program, diagnostics, sources = analyze(path, text)
+    program, diagnostics, sources = analyze(path, text, config.import_options())
     diagnostics = list(diagnostics)
     if program is not None:
         ctx = Context(program, sources, config, path)

@@ -356,8 +356,10 @@ def analyze_file(path: str | Path, params: dict[str, float] | None = None, impor
     return _finish(loader, loaded, str(path))
 
 
-def analyze_text(text: str, path: str = "<input>", params: dict[str, float] | None = None):
-    loader = Loader(params)
+def analyze_text(text: str, path: str = "<input>", params: dict[str, float] | None = None, import_options: ImportOptions | None = None):
+    """Check ``text`` as the .vh module ``path`` (its ``use "./x"`` resolve from that
+    folder); ``import_options`` apply to any foreign file it uses."""
+    loader = Loader(params, import_options)
     loaded = loader.load_text(text, path, Path(path).parent if path and not path.startswith("<") else None)
     return _finish(loader, loaded, path)
 
