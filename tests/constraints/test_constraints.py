@@ -294,6 +294,12 @@ def test_lint_finds_a_bspline_overshoot_between_keys(tmp_path):
     assert len(found) == 1 and "l_knee.rx" in found[0].message
     text = path.read_bytes()
     assert text[found[0].span.start : found[0].span.end].startswith(b"key 0.3 s")
+    # a composed motion made of it overshoots too: reported at the key it comes from
+    path.write_text(path.read_text() + "motion slow of Humanoid {\n    from kick speed 50 %\n}\n")
+    diagnostics, _ = lint_file(str(path), Config())
+    found = [d for d in diagnostics if d.code == "VH422" and "`slow`" in " ".join(label.message for label in d.labels)]
+    assert len(found) == 1, [d.message for d in diagnostics]
+    assert path.read_bytes()[found[0].span.start : found[0].span.end].startswith(b"key 0.")
     # the hand-solved gymnastics: slerp takes both shoulders past 90 deg
     diagnostics, _ = lint_file(str(HAND_SOLVED), Config())
     assert {d.message.split("`")[1] for d in diagnostics if d.code == "VH422"} == {"l_shoulder.ry", "r_shoulder.ry"}

@@ -1,4 +1,4 @@
-// SYNTAX TEST "source.vh" "the motion algebra: from, then, repeat, speed, trim, offset, reverse, mirror, blend, layer, mask"
+// SYNTAX TEST "source.vh" "the motion algebra: from, then, repeat, speed, trim, offset, reverse, mirror, blend, layer, mask, retarget"
 
 motion stroll of walker {
   from walk repeat 4 stride (0, 0, 1.3) m carry none
@@ -37,4 +37,6 @@ motion mixed of walker {
 //       ^^^^ keyword.other.mask.vh
 //                       ^^ keyword.other.on.vh
 //                          ^^^ variable.other.joint.vh
+    then retarget(other_walk, l_toe = l_midtarsal)
+//       ^^^^^^^^ keyword.other.retarget.vh
 }

@@ -82,8 +82,16 @@ class LimitsBetweenKeys(Rule):
         show = (lambda v: f"{math.degrees(v):.4g} deg") if rotation else (lambda v: f"{v * 100:.4g} cm")
         lo, hi = dof.limits
         before, after = _bracket(lowered, d, t)
-        span = before or after or motion.name_span
         labels = [Label(after, "to this key")] if after is not None and after is not before else []
+        if before is None and getattr(lowered, "operation", None) is not None:
+            # A composed motion: the key of the written motion the sample comes from,
+            # and the expression that took it there.
+            from vhdsl.rules.motion.composed import key_span
+
+            before = key_span(lowered, t)
+            if lowered.expression is not None:
+                labels.append(Label(lowered.expression, f"in `{motion.name}`, made here"))
+        span = before or after or motion.name_span
         if dof.limits_span is not None:
             labels.append(Label(dof.limits_span, "limits declared here"))
         return self.diagnostic(
