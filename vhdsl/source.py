@@ -68,6 +68,7 @@ class SourceFile:
     _line_starts: list[int] | None = field(default=None, repr=False)
     _ascii: bool | None = field(default=None, repr=False)
     _char_bytes: object = field(default=None, repr=False)
+    _trivia: object = field(default=None, repr=False)  # vhdsl.syntax.lexer.trivia
 
     def __post_init__(self) -> None:
         if not self.data:

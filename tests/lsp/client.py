@@ -107,7 +107,7 @@ class LspClient:
                 self.condition.wait(remaining)
             response = self.responses.pop(ident)
         if "error" in response:
-            raise LspError(f"{method}: {response['error']}")
+            raise LspError(f"{method}: {response['error']}", response["error"])
         return response.get("result")
 
     def notify(self, method: str, params=None) -> None:
@@ -137,10 +137,18 @@ class LspClient:
         )
         return params["diagnostics"]
 
-    def initialize(self, capabilities: dict | None = None) -> dict:
+    def initialize(self, capabilities: dict | None = None, root: Path | None = None) -> dict:
+        """initialize (with ``root`` as the one workspace folder; the repository by
+        default) and initialized."""
+        folder = (root or ROOT).resolve()
         result = self.request(
             "initialize",
-            {"processId": os.getpid(), "rootUri": ROOT.as_uri(), "capabilities": capabilities or {}},
+            {
+                "processId": os.getpid(),
+                "rootUri": folder.as_uri(),
+                "workspaceFolders": [{"uri": folder.as_uri(), "name": folder.name}],
+                "capabilities": capabilities or {},
+            },
         )
         self.notify("initialized", {})
         return result
@@ -153,6 +161,16 @@ class LspClient:
 
     def close(self, uri: str) -> None:
         self.notify("textDocument/didClose", {"textDocument": {"uri": uri}})
+
+    def error(self, method: str, params=None, timeout: float = TIMEOUT) -> dict:
+        """Send a request that must fail; return its error object."""
+        try:
+            self.request(method, params, timeout)
+        except LspError as failure:
+            if failure.args and isinstance(failure.args[-1], dict):
+                return failure.args[-1]
+            raise
+        raise AssertionError(f"{method} succeeded")
 
     def at(self, method: str, uri: str, line: int, character: int, **extra):
         return self.request(method, {"textDocument": {"uri": uri}, "position": {"line": line, "character": character}, **extra})

@@ -121,6 +121,7 @@ _TABLE = [
     # -- the tool
     Code("VH901", "io.error", E, "a file could not be read or written"),
     Code("VH902", "internal.error", E, "a bug in vhc"),
+    Code("VH920", "tool.config-error", E, "a configuration file (vhc.toml, pyproject.toml [tool.vhc]) that cannot be used"),
     # -- pictures and the viewer (vhc plot, render, view)
     Code("VH940", "tool.missing-extra", E, "a command needs an optional package that is not installed"),
     Code("VH941", "tool.viewer-assets", E, "the viewer's browser files (X_ITE) are not installed"),

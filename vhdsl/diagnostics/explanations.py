@@ -689,6 +689,19 @@ Any input that makes vhc raise an unexpected exception.
 ## Fix
 Report it with the input that caused it (set `VHC_DEBUG=1` for a traceback).
 """,
+    "VH920": """
+## What it does
+Reports, in the language server, a configuration file that cannot be used: a
+`vhc.toml` or a `pyproject.toml` that is not valid TOML, or a `[tool.vhc]` table with
+an unknown key or a bad value. `vhc lint` stops with exit status 2 on the same file.
+## Why
+Falling back to the defaults silently would show findings the project turned off (or
+hide ones it turned on) with no hint why.
+## Example
+A `pyproject.toml` beside the file with `[tool.vhc]` and `select = "VH2` (an unclosed string).
+## Fix
+Correct the file the message names; the lint findings come back once it parses.
+""",
     "VH940": """
 ## What it does
 Reports that `vhc plot` or `vhc render` needs a package that is an optional extra

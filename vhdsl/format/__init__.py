@@ -47,18 +47,19 @@ def format_text(text: str, path: str = "<input>") -> str:
 def comment_texts(text: str) -> Counter:
     """The comments of ``text`` as a multiset of their texts (``//`` comments without
     trailing white space), for checking that formatting kept every one."""
-    from vhdsl.format.comments import scan
+    from vhdsl.syntax.lexer import scan_trivia
 
-    comments, _ = scan(text.encode("utf-8"))
-    return Counter(c.text for c in comments)
+    return Counter(c.text for c in scan_trivia(text.encode("utf-8")).comments)
 
 
-def check_equivalent(original: SourceFile, formatted: str) -> str | None:
+def check_equivalent(original: SourceFile, formatted: str, before=None) -> str | None:
     """None when ``formatted`` parses to the same AST as ``original`` and holds the
-    same comments; otherwise what differs (a formatter bug)."""
+    same comments; otherwise what differs (a formatter bug). ``before``: the AST of
+    ``original`` when the caller has it (saves parsing it again)."""
     from vhdsl.syntax.parser import parse_source
 
-    before, _ = parse_source(original)
+    if before is None:
+        before, _ = parse_source(original)
     after, problems = parse_source(SourceFile(original.path, formatted))
     if after is None:
         return f"the formatted text does not parse: {problems[0].message}"

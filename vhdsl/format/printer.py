@@ -24,7 +24,7 @@ import bisect
 import re
 from dataclasses import dataclass
 
-from vhdsl.format.comments import COMMENT, SPACE, Comment, scan
+from vhdsl.format.comments import COMMENT, SPACE, Comment, trivia
 from vhdsl.source import SourceFile
 from vhdsl.syntax import ast
 
@@ -94,6 +94,12 @@ def format_module(source: SourceFile, module: ast.Module) -> str:
 def expression_text(source: SourceFile, expr) -> str:
     """One expression of ``source`` as vhc fmt prints it (numbers as written)."""
     return _Printer(source).expr(expr)
+
+
+def expression_printer(source: SourceFile):
+    """:func:`expression_text` for many expressions of one ``source``: one printer,
+    so printing every key time of a file costs time linear in the file."""
+    return _Printer(source).expr
 
 
 def _set_off_header(lines: list[Line]) -> list[Line]:
@@ -167,7 +173,8 @@ class _Printer:
 
     def __init__(self, source: SourceFile):
         self.data = source.data
-        self.comments, self.mask = scan(self.data)
+        found = trivia(source)  # scanned once per file, shared with its other readers
+        self.comments, self.mask = found.comments, found.mask
         self.starts = [c.start for c in self.comments]
         self.claimed = [False] * len(self.comments)
         self.lines: list[Line] = []

@@ -39,6 +39,9 @@ class Analysis:
     modules: dict[str, ast.Module] = field(default_factory=dict)
     skeletons: dict[str, Skeleton] = field(default_factory=dict)
     program: Program | None = None
+    answers: dict = field(default_factory=dict)
+    """Answers the server computed from this analysis (document symbols, folding), by
+    request and position encoding: an analysis never changes, so neither do they."""
 
     def file_of(self, display: str) -> Path:
         return self.files.get(display, Path(display))
@@ -82,14 +85,17 @@ def lint_findings(program: Program | None, diagnostics: list[Diagnostic], source
         from vhdsl.rules.runner import apply_config
     except ImportError:
         return diagnostics
+    out = list(diagnostics)
     try:
         start = Path(path).parent if not path.startswith("<") else None
         config = load_config(find_config(start), search=False)
-    except ConfigError:
-        from vhdsl.rules.config import Config
+    except ConfigError as error:
+        # Reported, not replaced by the defaults in silence: `vhc lint` stops (exit 2)
+        # on this file, so the editor shows why its findings are missing.
+        from vhdsl.diagnostics import diagnostic
 
-        config = Config()
-    out = list(diagnostics)
+        out.append(diagnostic("VH920", str(error), None, help="fix the configuration file; until then the lint rules do not run"))
+        return out
     if program is not None:
         ctx = Context(program, sources, config, path)
         for rule in (r() for r in all_rules() if config.enabled(r.code)):

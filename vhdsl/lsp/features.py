@@ -207,16 +207,97 @@ def _declared(analysis: Analysis, span: Span) -> str:
     return f"\n\ndeclared at `{span.path}:{line}`"
 
 
+def module_file(analysis: Analysis, name: str) -> str | None:
+    """The display path of the file a ``use`` of ``name`` (a module name or a quoted
+    path) loaded, if it loaded."""
+    target = next((p for p in analysis.files if p.endswith(f"/{name.replace('.', '/')}.vh")), None)
+    if target is None and name.endswith(".vh"):
+        base = name.replace("\\", "/").rsplit("/", 1)[-1]
+        target = next((p for p in analysis.files if analysis.file_of(p).name == base), None)
+    return target
+
+
+def _module_text(analysis: Analysis, name: str) -> str:
+    """A used module: its file and the skeletons it declares."""
+    target = module_file(analysis, name)
+    text = f"**module** `{name}`"
+    if target is None:
+        return text + "\n\nnot loaded (see the diagnostics)"
+    text += f"\n\n`{analysis.file_of(target)}`"
+    module = analysis.modules.get(target)
+    names = [item.name.value for item in module.items if isinstance(item, ast.SkeletonDecl)] if module else []
+    if names:
+        lines = []
+        for name_ in names:
+            skeleton = analysis.skeletons.get(name_)
+            dofs = f" — {len(skeleton.joints)} joints, {sum(len(j.dofs) for j in skeleton.joints)} DOFs" if skeleton else ""
+            lines.append(f"- skeleton `{name_}`{dofs}")
+        text += "\n\n" + "\n".join(lines)
+    else:
+        text += "\n\nno skeletons"
+    return text
+
+
+# What each unit means, for hover: the SI factor comes from the units table.
+_UNIT_NAMES = {
+    "m": "metre", "cm": "centimetre", "mm": "millimetre", "in": "inch", "deg": "degree",
+    "rad": "radian", "s": "second", "ms": "millisecond", "kg": "kilogram", "Hz": "hertz",
+    "%": "per cent of the motion's cycle", "cycle": "motion cycle",
+}
+
+
+def unit_at(module: ast.Module | None, offset: int) -> tuple[str, Span] | None:
+    """The unit written at ``offset`` (the unit word of a quantity or vector)."""
+    if module is None:
+        return None
+    stack: list = [item for item in module.items if item.span.start <= offset <= item.span.end]
+    while stack:
+        node = stack.pop()
+        unit = getattr(node, "unit", None)
+        if isinstance(node, (ast.Quantity, ast.Vector, ast.Channel)) and isinstance(unit, str) and unit:
+            data_end = node.span.end
+            span = Span(node.span.path, data_end - len(unit.encode("utf-8")), data_end)
+            if _inside(span, offset):
+                return unit, span
+        for value in node.__dict__.values():
+            children = value if isinstance(value, list) else (value,)
+            for child in children:
+                if isinstance(child, ast.Node) and child.span.start <= offset <= child.span.end:
+                    stack.append(child)
+    return None
+
+
+def _unit_text(unit: str, skeleton: Skeleton | None) -> str:
+    from vhdsl.semantic.units import KIND_NAMES, RELATIVE_UNITS, UNITS
+
+    if unit in RELATIVE_UNITS:
+        param, dim = RELATIVE_UNITS[unit]
+        what = "body height" if unit == "H" else "body mass"
+        text = f"**unit** `{unit}` — a fraction of the {what}: {KIND_NAMES[dim]}, the skeleton's `{param}` parameter times the number"
+        if skeleton is not None and param in skeleton.params:
+            text += f"\n\n1 {unit} = {_param(skeleton, param, skeleton.params[param]).split(' = ', 1)[1]} in `{skeleton.name}`"
+        return text
+    factor, dim = UNITS[unit]
+    base = {"a length": "m", "an angle": "rad", "a time": "s", "a mass": "kg", "a frequency": "Hz", "a fraction of the cycle": "cycle"}[KIND_NAMES[dim]]
+    text = f"**unit** `{unit}` — {_UNIT_NAMES.get(unit, unit)}, {KIND_NAMES[dim]}"
+    if unit != base:
+        text += f"\n\n1 {unit} = {factor:.10g} {base}"
+    return text
+
+
 def hover(analysis: Analysis, offset: int) -> tuple[str, Span] | None:
-    """Markdown about the name at ``offset`` and the span it covers."""
+    """Markdown about the name or unit at ``offset`` and the span it covers."""
     ref = reference_at(analysis.module, offset)
     if ref is None:
-        return None
+        found = unit_at(analysis.module, offset)
+        if found is None:
+            return None
+        unit, span = found
+        return _unit_text(unit, _skeleton_around(analysis, offset)), span
     skeleton = analysis.skeletons.get(ref.skeleton) if ref.skeleton else None
     text = None
     if ref.kind == "module":
-        target = next((p for p in analysis.files if p.endswith(f"/{ref.name.replace('.', '/')}.vh")), None)
-        text = f"**module** `{ref.name}`" + (f" — {analysis.file_of(target)}" if target else "")
+        text = _module_text(analysis, ref.name)
     elif skeleton is None:
         return None
     elif ref.kind == "skeleton":
@@ -256,6 +337,17 @@ def hover(analysis: Analysis, offset: int) -> tuple[str, Span] | None:
     return text, ref.span
 
 
+def _skeleton_around(analysis: Analysis, offset: int) -> Skeleton | None:
+    """The skeleton whose declaration, or whose motion, holds ``offset``."""
+    for item in analysis.module.items if analysis.module else ():
+        if item.span.start <= offset <= item.span.end:
+            if isinstance(item, ast.SkeletonDecl):
+                return analysis.skeletons.get(item.name.value)
+            if isinstance(item, ast.MotionDecl):
+                return analysis.skeletons.get(item.skeleton.value)
+    return None
+
+
 # ---------------------------------------------------------------------- definition
 
 
@@ -265,9 +357,7 @@ def definition(analysis: Analysis, offset: int) -> list[Span]:
     if ref is None:
         return []
     if ref.kind == "module":
-        target = next((p for p in analysis.files if p.endswith(f"/{ref.name.replace('.', '/')}.vh")), None)
-        if target is None and ref.name.endswith(".vh"):
-            target = next((p for p in analysis.files if analysis.file_of(p).name == ref.name.rsplit("/", 1)[-1]), None)
+        target = module_file(analysis, ref.name)
         return [Span(target, 0, 0)] if target else []
     skeleton = analysis.skeletons.get(ref.skeleton) if ref.skeleton else None
     if skeleton is None:
@@ -334,11 +424,9 @@ def completion_context(text: str, offset: int) -> tuple[str, str | None, str] | 
     """(skeleton name, joint or None, typed prefix) when byte ``offset`` of ``text`` is
     where a DOF reference goes — inside a key body or a channels list of a motion —
     else None. Reads the text, not the AST: while typing, the file rarely parses."""
-    from vhdsl.format.comments import CODE, scan
+    from vhdsl.syntax.lexer import scan_trivia
 
-    data = text.encode("utf-8")
-    _, mask = scan(data)
-    code = bytes(b if mask[i] == CODE else 0x20 for i, b in enumerate(data[:offset]))
+    code = scan_trivia(text.encode("utf-8")).code(offset)
     motion = None
     for match in _MOTION.finditer(code):
         motion = match
@@ -363,11 +451,9 @@ def completion_context(text: str, offset: int) -> tuple[str, str | None, str] | 
 def declarations_only(text: str) -> str:
     """The `use` lines and the complete `skeleton { ... }` blocks of ``text``: what
     completion needs, taken from a document that does not parse as a whole."""
-    from vhdsl.format.comments import CODE, scan
+    from vhdsl.syntax.lexer import scan_trivia
 
-    data = text.encode("utf-8")
-    _, mask = scan(data)
-    code = bytes(b if mask[i] == CODE else 0x20 for i, b in enumerate(data))
+    code = scan_trivia(text.encode("utf-8")).code()
     parts = [m.group(0) for m in re.finditer(rb'(?m)^\s*use\s+(?:"[^"\n]*"|[A-Za-z_][\w.]*)', code)]
     for match in re.finditer(rb"\bskeleton\b", code):
         depth, end = 0, None
@@ -470,3 +556,65 @@ def _joint_symbol(decl: ast.JointDecl) -> Symbol:
                     segment.children.append(Symbol(site.name.value, "site", site.span, site.name.span))
             joint.children.append(segment)
     return joint
+
+
+# ---------------------------------------------------------------------- folding
+
+
+@dataclass
+class Fold:
+    """A foldable range: 0-based ``start`` and ``end`` lines, ``kind`` "region" or
+    "comment"."""
+
+    start: int
+    end: int
+    kind: str = "region"
+
+
+_FOLDED = (ast.SkeletonDecl, ast.JointDecl, ast.SegmentDecl, ast.MotionDecl, ast.KeyDecl, ast.FramesDecl)
+
+
+def folding_ranges(module: ast.Module | None, source) -> list[Fold]:
+    """Blocks that span lines (skeletons, joints, segments, motions, keys, frame
+    tables), block comments over several lines and runs of ``//`` lines. One walk of
+    the declarations and one of the comments: linear in the file."""
+    from vhdsl.syntax.lexer import trivia
+
+    out: list[Fold] = []
+    line = source.line_index
+    stack = list(module.items) if module is not None else []
+    while stack:
+        node = stack.pop()
+        if isinstance(node, _FOLDED):
+            first, last = line(node.span.start), line(max(node.span.start, node.span.end - 1))
+            if last > first:
+                out.append(Fold(first, last))
+            stack.extend(child for child in getattr(node, "items", ()) if isinstance(child, _FOLDED))
+    run: list[int] = []  # the lines of a run of `//` comments, each on its own line
+    for comment in trivia(source).comments:
+        first, last = line(comment.start), line(max(comment.start, comment.end - 1))
+        if not comment.is_line:
+            if last > first:
+                out.append(Fold(first, last, "comment"))
+            continue
+        own_line = not source.data[source.line_starts[first] : comment.start].strip()
+        if own_line and run and run[-1] == first - 1:
+            run.append(first)
+            continue
+        if len(run) > 1:
+            out.append(Fold(run[0], run[-1], "comment"))
+        run = [first] if own_line else []
+    if len(run) > 1:
+        out.append(Fold(run[0], run[-1], "comment"))
+    return sorted(out, key=lambda f: (f.start, -f.end))
+
+
+# ---------------------------------------------------------------------- code actions
+
+_SUGGESTION = re.compile(r"did you mean ((?:`[^`]+`(?:, | or )?)+)\?")
+
+
+def suggestions(message: str) -> list[str]:
+    """The names a diagnostic's "did you mean" help offers, best first."""
+    found = _SUGGESTION.search(message)
+    return re.findall(r"`([^`]+)`", found.group(1)) if found else []

@@ -27,6 +27,8 @@ def position(source: SourceFile, offset: int, encoding: str = UTF16) -> tuple[in
     offset = max(0, min(offset, len(source.data)))
     line = source.line_index(offset)
     start = source.line_starts[line]
+    if source.is_ascii:  # one byte, one unit in every encoding
+        return line, offset - start
     return line, _units(source.data[start:offset].decode("utf-8", errors="ignore"), encoding)
 
 

@@ -2,18 +2,29 @@
 
 pygls does the protocol plumbing (JSON-RPC framing, initialize/shutdown, document
 sync, capability negotiation); this module turns its requests into calls to
-:mod:`.analysis` and :mod:`.features` and their byte spans into LSP ranges in the
-negotiated position encoding (UTF-16 unless the client offers another).
+:mod:`.analysis`, :mod:`.features` and :mod:`.references`, and their byte spans into
+LSP ranges in the negotiated position encoding (UTF-16 unless the client offers another).
 
-Diagnostics are published when a document is opened or saved, and after changes once
-typing pauses for :data:`DEBOUNCE` seconds; they are those of `vhc check` and
-`vhc lint` for the editor's text. Diagnostics in other files (a module the document
-uses) are published to those files and cleared when they go away.
+**Nothing slow runs on the event loop.** Each document is analysed (`vhc check` and
+`vhc lint` of the editor's text) in one worker thread: when it is opened or saved at
+once, after a change once typing pauses for :data:`DEBOUNCE` seconds. While an
+analysis runs, further changes only mark the document for one more analysis when it
+ends, so the worker never falls behind the typing. Every request (hover, definition,
+completion, symbols, folding, code actions) is answered from the document's last
+finished analysis — the last one whose text parsed, when the latest does not — so it
+never waits for an analysis in progress; only the very first request on a document
+waits for its first analysis. Formatting, references and rename run in a second
+thread. Diagnostics in other files (a module the document uses) are published to
+those files and cleared when they go away.
 """
 
 from __future__ import annotations
 
 import asyncio
+import re
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
@@ -30,7 +41,7 @@ from vhdsl.lsp.analysis import Analysis, analyze_document
 from vhdsl.lsp.positions import UTF16, end_position, offset, position
 from vhdsl.source import SourceFile, Span
 
-DEBOUNCE = 0.15
+DEBOUNCE = 0.05
 """Seconds of quiet after a change before the document is analysed again."""
 
 _SEVERITY = {
@@ -48,6 +59,7 @@ _SYMBOL_KIND = {
     "key": types.SymbolKind.Key,
     "frames": types.SymbolKind.Array,
 }
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
 def uri_to_path(uri: str) -> str:
@@ -66,19 +78,80 @@ def path_to_uri(path: str | Path) -> str:
     return text if "://" in text else Path(text).resolve().as_uri()
 
 
+def range_of(source: SourceFile, span: Span, encoding: str) -> types.Range:
+    (l1, c1), (l2, c2) = position(source, span.start, encoding), position(source, span.end, encoding)
+    return types.Range(types.Position(l1, c1), types.Position(l2, c2))
+
+
+def lsp_diagnostics(analysis: Analysis, uri: str, encoding: str) -> dict[str, list[types.Diagnostic]]:
+    """The analysis's findings as LSP diagnostics, by the URI of the file they are in
+    (the document's own URI always present). Runs in the worker, beside the analysis."""
+    by_file: dict[str, list[types.Diagnostic]] = {uri: []}
+    for d in analysis.diagnostics:
+        if d.span is None or d.span.path not in analysis.sources:
+            target, source, span = uri, analysis.source, Span(analysis.path, 0, 0)
+        else:
+            source, span = analysis.sources[d.span.path], d.span
+            target = uri if d.span.path == analysis.path else path_to_uri(analysis.file_of(d.span.path))
+        message = d.message + (f"\nhelp: {d.help}" if d.help else "")
+        related = []
+        for label in d.labels:
+            other = analysis.sources.get(label.span.path)
+            if other is not None:
+                location = types.Location(path_to_uri(analysis.file_of(label.span.path)), range_of(other, label.span, encoding))
+                related.append(types.DiagnosticRelatedInformation(location, label.message))
+        by_file.setdefault(target, []).append(
+            types.Diagnostic(
+                range=range_of(source, span, encoding),
+                message=message,
+                severity=_SEVERITY.get(d.severity, types.DiagnosticSeverity.Error),
+                code=d.code,
+                source="vhc",
+                related_information=related or None,
+            )
+        )
+    return by_file
+
+
+@dataclass
+class Document:
+    """What the server knows of one open document.
+
+    ``latest`` the last finished analysis; ``good`` the last one whose text parsed
+    (what requests read); ``with_skeletons`` the last one that had checked skeletons
+    (completion works from it while the text does not parse); ``running`` the analysis
+    in the worker, ``again`` whether the text changed since it started; ``timer`` the
+    debounce; ``first`` done when the first analysis is; ``published`` the other files
+    this document published diagnostics to."""
+
+    uri: str
+    latest: Analysis | None = None
+    good: Analysis | None = None
+    with_skeletons: Analysis | None = None
+    running: asyncio.Future | None = None
+    again: bool = False
+    timer: asyncio.TimerHandle | None = None
+    first: asyncio.Future | None = None
+    published: set[str] = field(default_factory=set)
+
+    @property
+    def current(self) -> Analysis | None:
+        return self.good or self.latest
+
+
 class VhServer(LanguageServer):
-    """The server's state: the latest analysis of each open document, the latest
-    one that had checked skeletons (completion works from it while the text does not
-    parse), and the other files each document published diagnostics to."""
+    """The server's state: one :class:`Document` per open document, the two threads,
+    and the configuration errors already shown as a window message."""
 
     def __init__(self):
         from vhdsl._version import __version__
 
         super().__init__("vhc", __version__)
-        self.analyses: dict[str, Analysis] = {}
-        self.with_skeletons: dict[str, Analysis] = {}
-        self.published: dict[str, set[str]] = {}
-        self.pending: dict[str, asyncio.Task] = {}
+        self.documents: dict[str, Document] = {}
+        self.worker = ThreadPoolExecutor(1, thread_name_prefix="vhc-analysis")
+        self.side = ThreadPoolExecutor(1, thread_name_prefix="vhc-requests")
+        self.shown: set[str] = set()
+        self.modules = None  # the workspace's parsed files, for references (made on first use)
 
     # ------------------------------------------------------------------ helpers
     @property
@@ -89,65 +162,87 @@ class VhServer(LanguageServer):
     def text_of(self, uri: str) -> str:
         return self.workspace.get_text_document(uri).source
 
-    def analyze(self, uri: str) -> Analysis:
-        analysis = analyze_document(self.text_of(uri), uri_to_path(uri))
-        self.analyses[uri] = analysis
-        if analysis.skeletons:
-            self.with_skeletons[uri] = analysis
-        return analysis
-
-    def analysis(self, uri: str) -> Analysis:
-        """The analysis of the document's current text (made now if it is stale)."""
-        current = self.analyses.get(uri)
-        if current is None or current.source.text != self.text_of(uri):
-            current = self.analyze(uri)
-        return current
-
     def range_of(self, source: SourceFile, span: Span) -> types.Range:
-        (l1, c1), (l2, c2) = position(source, span.start, self.encoding), position(source, span.end, self.encoding)
-        return types.Range(types.Position(l1, c1), types.Position(l2, c2))
+        return range_of(source, span, self.encoding)
 
     def location(self, analysis: Analysis, span: Span) -> types.Location | None:
         source = analysis.sources.get(span.path)
         if source is None:
             return None
-        uri = path_to_uri(analysis.file_of(span.path))
-        return types.Location(uri, self.range_of(source, span))
+        return types.Location(path_to_uri(analysis.file_of(span.path)), self.range_of(source, span))
 
     def offset_of(self, analysis: Analysis, where: types.Position) -> int:
         return offset(analysis.source, where.line, where.character, self.encoding)
 
-    # ------------------------------------------------------------------ diagnostics
-    def publish(self, uri: str) -> None:
-        analysis = self.analyze(uri)
-        by_file: dict[str, list[types.Diagnostic]] = {uri: []}
-        for d in analysis.diagnostics:
-            if d.span is None or d.span.path not in analysis.sources:
-                target, source, span = uri, analysis.source, Span(analysis.path, 0, 0)
-            else:
-                source, span = analysis.sources[d.span.path], d.span
-                target = uri if d.span.path == analysis.path else path_to_uri(analysis.file_of(d.span.path))
-            message = d.message + (f"\nhelp: {d.help}" if d.help else "")
-            related = [
-                types.DiagnosticRelatedInformation(location, label.message)
-                for label in d.labels
-                if (location := self.location(analysis, label.span)) is not None
-            ]
-            by_file.setdefault(target, []).append(
-                types.Diagnostic(
-                    range=self.range_of(source, span),
-                    message=message,
-                    severity=_SEVERITY.get(d.severity, types.DiagnosticSeverity.Error),
-                    code=d.code,
-                    source="vhc",
-                    related_information=related or None,
-                )
-            )
+    # ------------------------------------------------------------------ analysis
+    def schedule(self, uri: str, delay: float) -> None:
+        """Analyse ``uri`` after ``delay`` seconds (a later call restarts the wait)."""
+        document = self.documents.setdefault(uri, Document(uri))
+        loop = asyncio.get_running_loop()
+        if document.first is None:
+            document.first = loop.create_future()
+        if document.timer is not None:
+            document.timer.cancel()
+        document.timer = loop.call_later(delay, self.start, uri)
+
+    def start(self, uri: str) -> None:
+        """Hand the document's current text to the worker (or, if an analysis of it
+        is running, ask for one more when that ends)."""
+        document = self.documents.get(uri)
+        if document is None:
+            return
+        document.timer = None
+        if document.running is not None:
+            document.again = True
+            return
+        text_document = self.workspace.get_text_document(uri)
+        text, version, encoding = text_document.source, text_document.version, self.encoding
+
+        def work():
+            analysis = analyze_document(text, uri_to_path(uri))
+            return analysis, lsp_diagnostics(analysis, uri, encoding)
+
+        document.running = asyncio.get_running_loop().run_in_executor(self.worker, work)
+        document.running.add_done_callback(lambda done: self.finished(uri, version, done))
+
+    def finished(self, uri: str, version: int | None, done: asyncio.Future) -> None:
+        """On the event loop: keep the analysis, publish its diagnostics, start the
+        analysis asked for meanwhile."""
+        document = self.documents.get(uri)
+        if document is None or document.running is not done:
+            return  # closed meanwhile
+        document.running = None
+        if done.cancelled():
+            return
+        error = done.exception()
+        if error is not None:  # a bug in vhc: say so rather than go silent
+            self.show(f"vhc could not analyse {uri_to_path(uri)}: {type(error).__name__}: {error}", types.MessageType.Error)
+        else:
+            analysis, by_file = done.result()
+            document.latest = analysis
+            if analysis.module is not None:
+                document.good = analysis
+            if analysis.skeletons:
+                document.with_skeletons = analysis
+            self.publish(document, by_file, version)
+            if analysis.module is not None and not document.again:
+                # The outline and the folds, ready before the editor asks for them.
+                self.side.submit(self.prepare, analysis, self.encoding)
+            for d in analysis.diagnostics:
+                if d.code == "VH920":
+                    self.show(f"vhc: {d.message}", types.MessageType.Warning)
+        if document.first is not None and not document.first.done():
+            document.first.set_result(None)
+        if document.again:
+            document.again = False
+            self.start(uri)
+
+    def publish(self, document: Document, by_file: dict[str, list[types.Diagnostic]], version: int | None) -> None:
+        uri = document.uri
         others = set(by_file) - {uri}
-        for stale in self.published.get(uri, set()) - others:
+        for stale in document.published - others:
             by_file[stale] = []
-        self.published[uri] = others
-        version = self.workspace.get_text_document(uri).version
+        document.published = others
         for target, items in by_file.items():
             self.send_diagnostics(target, items, version if target == uri else None)
 
@@ -158,54 +253,80 @@ class VhServer(LanguageServer):
         else:  # pygls 1.x
             self.publish_diagnostics(uri, items, version)
 
-    def publish_later(self, uri: str) -> None:
-        """Publish after :data:`DEBOUNCE` seconds without another change."""
-        if (task := self.pending.pop(uri, None)) is not None:
-            task.cancel()
+    def show(self, message: str, kind: types.MessageType) -> None:
+        """A window message, once per distinct text (not on every keystroke)."""
+        if message in self.shown:
+            return
+        self.shown.add(message)
+        if hasattr(self, "window_show_message"):
+            self.window_show_message(types.ShowMessageParams(kind, message))
+        else:  # pygls 1.x
+            self.show_message(message, kind)
 
-        async def wait_then_publish():
-            await asyncio.sleep(DEBOUNCE)
-            self.pending.pop(uri, None)
-            self.publish(uri)
+    @staticmethod
+    def prepare(analysis: Analysis, encoding: str) -> None:
+        symbols_answer(analysis, encoding)
+        folding_answer(analysis)
 
-        try:
-            self.pending[uri] = asyncio.get_running_loop().create_task(wait_then_publish())
-        except RuntimeError:  # no running loop (called outside the server): publish now
-            self.publish(uri)
+    async def analysis(self, uri: str) -> Analysis | None:
+        """The analysis requests read: the last good one, without waiting for one in
+        progress (only a document's first analysis is waited for)."""
+        document = self.documents.get(uri)
+        if document is None:  # a request before didOpen: analyse it now, off the loop
+            self.schedule(uri, 0)
+            document = self.documents[uri]
+        if document.current is None and document.first is not None:
+            await asyncio.shield(document.first)
+        return document.current
+
+    def in_side_thread(self, function, *args):
+        return asyncio.get_running_loop().run_in_executor(self.side, function, *args)
 
 
 server = VhServer()
 
 
+@server.feature(types.INITIALIZED)
+def initialized(ls: VhServer, params: types.InitializedParams) -> None:
+    # The analysis thread holds the GIL in slices: a short slice lets the event loop
+    # answer a request within a few milliseconds while an analysis runs.
+    sys.setswitchinterval(0.001)
+
+
 @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
 def did_open(ls: VhServer, params: types.DidOpenTextDocumentParams) -> None:
-    ls.publish(params.text_document.uri)
+    ls.schedule(params.text_document.uri, 0)
 
 
 @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
 def did_change(ls: VhServer, params: types.DidChangeTextDocumentParams) -> None:
-    ls.publish_later(params.text_document.uri)
+    ls.schedule(params.text_document.uri, DEBOUNCE)
 
 
 @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
 def did_save(ls: VhServer, params: types.DidSaveTextDocumentParams) -> None:
-    ls.publish(params.text_document.uri)
+    ls.schedule(params.text_document.uri, 0)
 
 
 @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
 def did_close(ls: VhServer, params: types.DidCloseTextDocumentParams) -> None:
     uri = params.text_document.uri
-    if (task := ls.pending.pop(uri, None)) is not None:
-        task.cancel()
-    for target in {uri} | ls.published.pop(uri, set()):
+    document = ls.documents.pop(uri, None)
+    if document is None:
+        return
+    if document.timer is not None:
+        document.timer.cancel()
+    if document.first is not None and not document.first.done():
+        document.first.set_result(None)
+    for target in {uri} | document.published:
         ls.send_diagnostics(target, [], None)
-    ls.analyses.pop(uri, None)
-    ls.with_skeletons.pop(uri, None)
 
 
 @server.feature(types.TEXT_DOCUMENT_HOVER)
-def hover(ls: VhServer, params: types.HoverParams) -> types.Hover | None:
-    analysis = ls.analysis(params.text_document.uri)
+async def hover(ls: VhServer, params: types.HoverParams) -> types.Hover | None:
+    analysis = await ls.analysis(params.text_document.uri)
+    if analysis is None:
+        return None
     found = features.hover(analysis, ls.offset_of(analysis, params.position))
     if found is None:
         return None
@@ -217,24 +338,29 @@ def hover(ls: VhServer, params: types.HoverParams) -> types.Hover | None:
 
 
 @server.feature(types.TEXT_DOCUMENT_DEFINITION)
-def definition(ls: VhServer, params: types.DefinitionParams) -> list[types.Location] | None:
-    analysis = ls.analysis(params.text_document.uri)
+async def definition(ls: VhServer, params: types.DefinitionParams) -> list[types.Location] | None:
+    analysis = await ls.analysis(params.text_document.uri)
+    if analysis is None:
+        return None
     spans = features.definition(analysis, ls.offset_of(analysis, params.position))
     locations = [loc for span in spans if (loc := ls.location(analysis, span)) is not None]
     return locations or None
 
 
 @server.feature(types.TEXT_DOCUMENT_COMPLETION, types.CompletionOptions(trigger_characters=["."]))
-def completion(ls: VhServer, params: types.CompletionParams) -> types.CompletionList:
+async def completion(ls: VhServer, params: types.CompletionParams) -> types.CompletionList:
     uri = params.text_document.uri
     text = ls.text_of(uri)
     source = SourceFile(uri_to_path(uri), text)
     at = offset(source, params.position.line, params.position.character, ls.encoding)
-    current = ls.analysis(uri)
-    if not current.skeletons:
-        # The text does not parse: the latest analysis that had skeletons, else one of
-        # the document's `use` lines and complete skeleton blocks alone.
-        current = ls.with_skeletons.get(uri) or analyze_document(features.declarations_only(text), source.path, lint=False)
+    await ls.analysis(uri)
+    document = ls.documents.get(uri)
+    current = document.with_skeletons if document is not None else None
+    if current is None:
+        # No analysis of this document had skeletons: one of its `use` lines and
+        # complete skeleton blocks alone (off the loop).
+        declarations = features.declarations_only(text)
+        current = await ls.in_side_thread(lambda: analyze_document(declarations, source.path, lint=False))
     items = features.completion(current, text, at)
     kinds = {"joint": types.CompletionItemKind.Module, "dof": types.CompletionItemKind.Field}
     return types.CompletionList(
@@ -243,43 +369,150 @@ def completion(ls: VhServer, params: types.CompletionParams) -> types.Completion
     )
 
 
+def symbols_answer(analysis: Analysis, encoding: str) -> list[types.DocumentSymbol]:
+    """The outline of an analysed document, in LSP types (kept on the analysis)."""
+    key = ("symbols", encoding)
+    found = analysis.answers.get(key)
+    if found is None:
+        from vhdsl.format.printer import expression_printer
+
+        text_of = expression_printer(analysis.source)  # one printer for every key time
+        source = analysis.source
+
+        def convert(symbol: features.Symbol) -> types.DocumentSymbol:
+            return types.DocumentSymbol(
+                name=symbol.name,
+                kind=_SYMBOL_KIND[symbol.kind],
+                range=range_of(source, symbol.span, encoding),
+                selection_range=range_of(source, symbol.name_span, encoding),
+                detail=symbol.detail or None,
+                children=[convert(child) for child in symbol.children] or None,
+            )
+
+        found = analysis.answers[key] = [convert(s) for s in features.document_symbols(analysis.module, text_of)]
+    return found
+
+
+def folding_answer(analysis: Analysis) -> list[types.FoldingRange]:
+    """The folding ranges of an analysed document (kept on the analysis)."""
+    found = analysis.answers.get("folding")
+    if found is None:
+        kinds = {"region": types.FoldingRangeKind.Region, "comment": types.FoldingRangeKind.Comment}
+        found = analysis.answers["folding"] = [
+            types.FoldingRange(start_line=f.start, end_line=f.end, kind=kinds[f.kind])
+            for f in features.folding_ranges(analysis.module, analysis.source)
+        ]
+    return found
+
+
 @server.feature(types.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
-def document_symbol(ls: VhServer, params: types.DocumentSymbolParams) -> list[types.DocumentSymbol]:
-    from vhdsl.format.printer import expression_text
+async def document_symbol(ls: VhServer, params: types.DocumentSymbolParams) -> list[types.DocumentSymbol]:
+    analysis = await ls.analysis(params.text_document.uri)
+    return [] if analysis is None else symbols_answer(analysis, ls.encoding)
 
-    analysis = ls.analysis(params.text_document.uri)
 
-    def convert(symbol: features.Symbol) -> types.DocumentSymbol:
-        return types.DocumentSymbol(
-            name=symbol.name,
-            kind=_SYMBOL_KIND[symbol.kind],
-            range=ls.range_of(analysis.source, symbol.span),
-            selection_range=ls.range_of(analysis.source, symbol.name_span),
-            detail=symbol.detail or None,
-            children=[convert(child) for child in symbol.children] or None,
-        )
+@server.feature(types.TEXT_DOCUMENT_FOLDING_RANGE)
+async def folding_range(ls: VhServer, params: types.FoldingRangeParams) -> list[types.FoldingRange]:
+    analysis = await ls.analysis(params.text_document.uri)
+    return [] if analysis is None else folding_answer(analysis)
 
-    return [convert(s) for s in features.document_symbols(analysis.module, lambda e: expression_text(analysis.source, e))]
+
+@server.feature(
+    types.TEXT_DOCUMENT_CODE_ACTION,
+    types.CodeActionOptions(code_action_kinds=[types.CodeActionKind.QuickFix]),
+)
+def code_action(ls: VhServer, params: types.CodeActionParams) -> list[types.CodeAction]:
+    """Quick fixes from the "did you mean" help of the diagnostics the client sends:
+    replace the diagnostic's range by each suggestion (the first is preferred)."""
+    uri = params.text_document.uri
+    source = SourceFile(uri_to_path(uri), ls.text_of(uri))
+    actions: list[types.CodeAction] = []
+    for d in params.context.diagnostics:
+        if d.source != "vhc":
+            continue
+        start = offset(source, d.range.start.line, d.range.start.character, ls.encoding)
+        end = offset(source, d.range.end.line, d.range.end.character, ls.encoding)
+        written = source.data[start:end].decode("utf-8", errors="replace")
+        if not re.fullmatch(r"[A-Za-z_][\w.]*", written):
+            continue  # the range is not a name: nothing to replace it by
+        for index, name in enumerate(features.suggestions(d.message)):
+            if name == written:
+                continue
+            edit = types.WorkspaceEdit(changes={uri: [types.TextEdit(range=d.range, new_text=name)]})
+            actions.append(
+                types.CodeAction(
+                    title=f"Replace `{written}` with `{name}`",
+                    kind=types.CodeActionKind.QuickFix,
+                    diagnostics=[d],
+                    edit=edit,
+                    is_preferred=index == 0,
+                )
+            )
+    return actions
+
+
+@server.feature(types.TEXT_DOCUMENT_REFERENCES)
+async def references(ls: VhServer, params: types.ReferenceParams) -> list[types.Location] | None:
+    from vhdsl.lsp import workspace
+
+    uri = params.text_document.uri
+    found = await ls.in_side_thread(workspace.find, ls, uri, params.position, params.context.include_declaration)
+    if found is None:
+        return None
+    return [types.Location(u, r) for u, r in found[1]]
+
+
+@server.feature(types.TEXT_DOCUMENT_PREPARE_RENAME)
+async def prepare_rename(ls: VhServer, params: types.PrepareRenameParams):
+    from vhdsl.lsp import workspace
+
+    found = await ls.in_side_thread(workspace.find, ls, params.text_document.uri, params.position, True)
+    if found is None:
+        return None
+    target, _ = found
+    return types.PrepareRenamePlaceholder(range=target[1], placeholder=target[0].name)
+
+
+@server.feature(types.TEXT_DOCUMENT_RENAME)
+async def rename(ls: VhServer, params: types.RenameParams) -> types.WorkspaceEdit | None:
+    from vhdsl.lsp import workspace
+
+    return await ls.in_side_thread(workspace.rename, ls, params.text_document.uri, params.position, params.new_name)
 
 
 @server.feature(types.TEXT_DOCUMENT_FORMATTING)
-def formatting(ls: VhServer, params: types.DocumentFormattingParams) -> list[types.TextEdit] | None:
-    from vhdsl.format import check_equivalent, format_source
-
+async def formatting(ls: VhServer, params: types.DocumentFormattingParams) -> list[types.TextEdit] | None:
     uri = params.text_document.uri
-    source = SourceFile(uri_to_path(uri), ls.text_of(uri))
-    formatted, _ = format_source(source)
+    text = ls.text_of(uri)
+    document = ls.documents.get(uri)
+    good = document.good if document is not None else None
+    # The last analysis parsed this very text already: format its AST.
+    known = good is not None and good.source.text == text
+    source = good.source if known else SourceFile(uri_to_path(uri), text)
+    encoding = ls.encoding
+
+    def work():
+        from vhdsl.format import check_equivalent
+        from vhdsl.format.printer import format_module
+        from vhdsl.syntax.parser import parse_source
+
+        module = good.module if known else parse_source(source)[0]
+        if module is None:
+            return None, None
+        formatted = format_module(source, module)
+        if formatted == source.text:
+            return formatted, None
+        return formatted, check_equivalent(source, formatted, module)
+
+    formatted, why = await ls.in_side_thread(work)
     if formatted is None:
         return None  # a syntax error: the diagnostics already say where
     if formatted == source.text:
         return []
-    why = check_equivalent(source, formatted)
     if why is not None:  # a formatter bug: never hand the editor a lossy result
-        if hasattr(ls, "window_show_message"):
-            message = f"vhc fmt refused to format this file (a bug in vhc): {why}"
-            ls.window_show_message(types.ShowMessageParams(types.MessageType.Error, message))
+        ls.show(f"vhc fmt refused to format this file (a bug in vhc): {why}", types.MessageType.Error)
         return None
-    line, character = end_position(source, ls.encoding)
+    line, character = end_position(source, encoding)
     whole = types.Range(types.Position(0, 0), types.Position(line, character))
     return [types.TextEdit(range=whole, new_text=formatted)]
 

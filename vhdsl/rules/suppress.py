@@ -27,9 +27,9 @@ The runner reports what an allow gets wrong, as ruff's RUF100 does: a selector t
 matches no code (VH504, ``style.unknown-allow``) and an allow that suppressed nothing
 in a run where its rules ran (VH503, ``style.unused-allow``).
 
-Comments, strings, frame tables and braces are found by one regular expression over
-the text, the same tokens the lexer skips (``tests/rules/test_suppress.py`` checks it
-against the lexer on the stdlib).
+Comments come from the lexer (:func:`vhdsl.syntax.lexer.trivia`, scanned once per
+file and shared with the formatter); braces inside strings, frame tables and comments
+do not open blocks.
 """
 
 from __future__ import annotations
@@ -41,9 +41,6 @@ from dataclasses import dataclass
 from vhdsl.source import SourceFile, Span
 
 ALLOW = re.compile(r"(?://|/\*)\s*vhc:\s*allow\b(.*?)(?:\*/)?\s*$", re.DOTALL)
-# Strings, comments, frame tables and braces: what decides lines and blocks. Whatever
-# else is code. Tokens inside comments and strings are skipped as part of them.
-TOKENS = re.compile(r'"(?:[^"\\\n]|\\.)*"|//[^\r\n]*|/\*.*?\*/|\{\|.*?\|\}|[{}]', re.DOTALL)
 CODE_LIKE = re.compile(r"VH\w{1,4}", re.IGNORECASE)
 NAME_LIKE = re.compile(r"[a-z]+\.[a-z0-9-]+")
 
@@ -75,52 +72,52 @@ class Suppression:
 
 def suppressions(source: SourceFile) -> list[Suppression]:
     """Every ``vhc: allow`` comment in ``source``, resolved to a line range."""
-    text = source.text
-    if "vhc:" not in text:
+    if b"vhc:" not in source.data:
         return []
-    # Lines as SourceFile counts them: CRLF and a CR alone are line breaks too. Only
-    # line numbers leave this function, so the shorter text's offsets do no harm.
-    text = text.replace("\r\n", "\n").replace("\r", "\n")
-    newlines = [i for i, c in enumerate(text) if c == "\n"]
+    from vhdsl.syntax.lexer import CODE, trivia
 
-    def line_of(offset: int) -> int:
-        return bisect.bisect_left(newlines, offset) + 1
+    found = trivia(source)
+    allows = [c for c in found.comments if ALLOW.match(c.text)]
+    if not allows:
+        return []
+    data, mask = source.data, found.mask
+    opaque_starts = [start for start, _ in found.opaque]
 
-    comments: list[tuple[int, int, str]] = []  # (line, start offset, text)
-    opens: list[tuple[int, int]] = []  # stack of (line, index into blocks)
-    blocks: dict[int, list[int]] = {}  # line of `{` -> close lines of blocks opened there
+    def line_of(offset: int) -> int:  # 1-based, as SourceFile counts lines
+        return source.line_index(offset) + 1
+
+    # Lines with code: a line whose bytes are not all white space and comment. A token
+    # that spans lines (a frame table, a block comment) counts on its first line.
     code_lines: set[int] = set()
-    last = 0
-    for match in TOKENS.finditer(text):
-        _mark_code(text, last, match.start(), line_of, code_lines)
-        last = match.end()
-        token = match.group()
-        if token.startswith(("//", "/*")):
-            comments.append((line_of(match.start()), match.start(), token))
-        else:
-            line = line_of(match.start())
-            code_lines.add(line)
-            if token == "{":
-                blocks.setdefault(line, []).append(-1)
-                opens.append((line, len(blocks[line]) - 1))
-            elif token == "}" and opens:
-                open_line, index = opens.pop()
-                blocks[open_line][index] = line
-    _mark_code(text, last, len(text), line_of, code_lines)
+    for match in _CODE_RUN.finditer(bytes(mask)):
+        code_lines.add(line_of(match.start()))
+    # Blocks: the line of each `{` -> the lines of the `}` that close blocks opened there.
+    opens: list[tuple[int, int]] = []
+    blocks: dict[int, list[int]] = {}
+    for match in _BRACE.finditer(data):
+        at = match.start()
+        if mask[at] != CODE or _in_opaque(found.opaque, opaque_starts, at):
+            continue
+        line = line_of(at)
+        if match.group() == b"{":
+            blocks.setdefault(line, []).append(-1)
+            opens.append((line, len(blocks[line]) - 1))
+        elif opens:
+            open_line, index = opens.pop()
+            blocks[open_line][index] = line
 
     out: list[Suppression] = []
     ordered_code_lines = sorted(code_lines)
-    for line, start, comment in comments:
-        match = ALLOW.match(comment)
-        if not match:
-            continue
-        selectors = tuple(_selectors(match.group(1)))
-        span = source.span(start, start + len(comment))
+    for comment in allows:
+        start = comment.start
+        line = line_of(start)
+        selectors = tuple(_selectors(ALLOW.match(comment.text).group(1)))
+        span = Span(source.path, start, start + len(comment.text.encode("utf-8")))
         if not selectors:
             continue
         unknown = tuple(s for s in selectors if not _known(s))
-        line_start = text.rfind("\n", 0, start) + 1
-        trailing = bool(text[line_start:start].strip())
+        line_start = source.line_starts[line - 1]
+        trailing = any(b == CODE for b in mask[line_start:start])
         if trailing:
             target = line
         else:
@@ -132,6 +129,16 @@ def suppressions(source: SourceFile) -> list[Suppression]:
         end = max([c for c in blocks.get(target, []) if c > target], default=target)
         out.append(Suppression(selectors, min(line, target), end, line, span, unknown))
     return out
+
+
+_CODE_RUN = re.compile(rb"\x00+")  # runs of CODE bytes in the mask
+_BRACE = re.compile(rb"[{}]")
+
+
+def _in_opaque(opaque: list[tuple[int, int]], starts: list[int], at: int) -> bool:
+    """Whether byte ``at`` lies inside a string or frame table."""
+    i = bisect.bisect_right(starts, at) - 1
+    return i >= 0 and opaque[i][0] <= at < opaque[i][1]
 
 
 def _selectors(text: str) -> list[str]:
@@ -159,15 +166,3 @@ def _known(selector: str) -> bool:
 
     all_rules()
     return any(matches(selector, row.code, row.name) for row in CODES.values())
-
-
-def _mark_code(text: str, start: int, end: int, line_of, code_lines: set[int]) -> None:
-    """Add the lines of the non-blank text in ``text[start:end]`` to ``code_lines``."""
-    chunk = text[start:end]
-    if not chunk.strip():
-        return
-    offset = start
-    for piece in chunk.split("\n"):
-        if piece.strip():
-            code_lines.add(line_of(offset))
-        offset += len(piece) + 1

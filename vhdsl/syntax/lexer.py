@@ -21,6 +21,7 @@ so :mod:`vhdsl.syntax.errors` words them as before.
 from __future__ import annotations
 
 import re
+from typing import NamedTuple
 
 from lark import Token
 from lark.exceptions import UnexpectedCharacters
@@ -39,14 +40,22 @@ WORD_TERMINALS = (
     ("RELATIVE", frozenset({"first", "rest"})),
 )
 
+# The tokens that hide other text: comments, frame tables and strings. The master
+# pattern and :func:`trivia` are built from these same pieces, so the parser, the
+# formatter and the suppressions agree on where a comment is.
+LINE_COMMENT = r"//[^\r\n]*"
+BLOCK_COMMENT = r"/\*(?:.|\n)*?\*/"
+FRAME_TABLE = r"\{\|[^|]*\|\}"
+STRING = r'"[^"\\\n]*(?:\\.[^"\\\n]*)*"'
+
 _MASTER = re.compile(
-    r"""
-      (?P<gap>(?:[ \t\r\n\f\ufeff]|//[^\r\n]*|/\*(?:.|\n)*?\*/)+)
-    | (?P<table>\{\|[^|]*\|\})
+    rf"""
+      (?P<gap>(?:[ \t\r\n\f\ufeff]|{LINE_COMMENT}|{BLOCK_COMMENT})+)
+    | (?P<table>{FRAME_TABLE})
     | (?P<number>(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)
     | (?P<word>[A-Za-z_][A-Za-z0-9_]*)
-    | (?P<string>"[^"\\\n]*(?:\\.[^"\\\n]*)*")
-    | (?P<punct>[{}()\[\],;.=+\-*/%])
+    | (?P<string>{STRING})
+    | (?P<punct>[{{}}()\[\],;.=+\-*/%])
     """,
     re.VERBOSE,
 )
@@ -118,3 +127,100 @@ class VhLexer(Lexer):
                 type_ = "FRAME_TABLE"
             yield Token(type_, value, position, None, None, None, None, end)
             position = end
+
+
+# ---------------------------------------------------------------------- comments
+#
+# The parser drops comments with the white space between tokens; the formatter, the
+# suppressions (`// vhc: allow`) and the language server need them back. They take
+# them from here, once per file (:func:`trivia` caches its result on the SourceFile),
+# found by the lexer's own pieces of pattern. Past the tokens of a valid file the scan
+# is tolerant, as an editor shows a file being typed: an unterminated block comment or
+# frame table runs to the end of the file, an unterminated string to the end of its line.
+
+CODE, SPACE, COMMENT = 0, 1, 2
+"""The classes of :attr:`Trivia.mask`: a byte of a token, of white space between
+tokens, of a comment."""
+
+_TRIVIA = re.compile(
+    rf"(?P<comment>{LINE_COMMENT}|{BLOCK_COMMENT}|/\*(?:.|\n)*)"
+    rf"|(?P<opaque>{FRAME_TABLE}|\{{\|[^|]*|{STRING}|\"[^\"\\\n]*(?:\\.[^\"\\\n]*)*)".encode("ascii"),
+)
+_SPACES = bytes(SPACE if b in b" \t\r\n\f" else CODE for b in range(256))
+_BOM = "\ufeff".encode("utf-8")
+
+
+class Comment(NamedTuple):
+    """One comment: the half-open byte range ``[start, end)`` and its ``text`` as
+    written (for ``//`` comments without trailing white space or ``\\r``)."""
+
+    start: int
+    end: int
+    text: str
+
+    @property
+    def is_line(self) -> bool:
+        """A ``//`` comment: nothing may follow it on its line."""
+        return self.text.startswith("//")
+
+
+class Trivia:
+    """What the parser skips in one file: ``comments`` in source order and ``opaque``,
+    the byte ranges of the strings and frame tables (tokens that may hold comment
+    markers, braces and white space). :attr:`mask` classifies every byte."""
+
+    __slots__ = ("data", "comments", "opaque", "_mask")
+
+    def __init__(self, data: bytes, comments: list[Comment], opaque: list[tuple[int, int]]):
+        self.data, self.comments, self.opaque, self._mask = data, comments, opaque, None
+
+    @property
+    def mask(self) -> bytearray:
+        """One byte per source byte: :data:`CODE`, :data:`SPACE` or :data:`COMMENT`
+        (built on first use, by slices: no Python loop per byte)."""
+        if self._mask is None:
+            data = self.data
+            mask = bytearray(data.translate(_SPACES))
+            at = data.find(_BOM)
+            while at >= 0:  # the lexer's gaps skip a byte-order mark as white space
+                mask[at : at + 3] = b"\x01\x01\x01"
+                at = data.find(_BOM, at + 3)
+            for start, end in self.opaque:
+                mask[start:end] = bytes(end - start)
+            for comment in self.comments:
+                mask[comment.start : comment.end] = bytes([COMMENT]) * (comment.end - comment.start)
+            self._mask = mask
+        return self._mask
+
+    def code(self, end: int | None = None) -> bytes:
+        """The bytes up to ``end`` with every comment blanked to spaces (for readers
+        that look for keywords and braces in text that may not parse)."""
+        data = bytearray(self.data[:end])
+        for comment in self.comments:
+            if end is not None and comment.start >= end:
+                break
+            stop = comment.end if end is None else min(comment.end, end)
+            data[comment.start : stop] = b" " * (stop - comment.start)
+        return bytes(data)
+
+
+def scan_trivia(data: bytes) -> Trivia:
+    """The comments and opaque tokens of ``data`` (UTF-8 bytes), in one regex pass."""
+    comments: list[Comment] = []
+    opaque: list[tuple[int, int]] = []
+    for match in _TRIVIA.finditer(data):
+        start, end = match.span()
+        if match.lastgroup == "comment":
+            text = data[start:end].decode("utf-8", errors="replace")
+            comments.append(Comment(start, end, text.rstrip() if text.startswith("//") else text))
+        else:
+            opaque.append((start, end))
+    return Trivia(data, comments, opaque)
+
+
+def trivia(source) -> Trivia:
+    """The :class:`Trivia` of a SourceFile, scanned once and kept on it."""
+    found = source._trivia
+    if found is None:
+        found = source._trivia = scan_trivia(source.data)
+    return found
