@@ -32,7 +32,7 @@ ALLOWED = {
     "format": {"source", "diagnostics", "syntax", "files"},
     "pictures": {"source", "diagnostics", "ir", "files", "backends.scene"},
     "viewer": {"source", "diagnostics", "ir", "files", "backends", "pictures"},
-    "lsp": {"source", "diagnostics", "syntax", "importers", "semantic", "ir", "rules", "format", "anthropometry"},
+    "lsp": {"source", "diagnostics", "syntax", "importers", "semantic", "ir", "rules", "format", "anthropometry", "discovery"},
 }
 TOP = {"cli", "commands", "__init__", "__main__"}  # the top layer may import anything
 
