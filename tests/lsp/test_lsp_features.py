@@ -307,3 +307,21 @@ def test_requests_are_answered_from_the_last_good_analysis_while_one_runs(projec
     symbols = client.request("textDocument/documentSymbol", {"textDocument": {"uri": doc}})
     assert [s["name"] for s in symbols][:2] == ["Rig", "take1"]
     assert len(symbols[1]["children"]) == 400
+
+
+def test_the_outline_scans_the_file_once_however_many_keys(monkeypatch):
+    """Document symbols were quadratic: each key's time was printed by a printer that
+    rescanned the whole file's comments. The file's trivia is now scanned once."""
+    from vhdsl.lsp import server
+    from vhdsl.lsp.analysis import analyze_document
+    from vhdsl.syntax import lexer
+
+    analysis = analyze_document(big_text(1500), str(ROOT / "big.vh"), lint=False)
+    scans = []
+    real = lexer.scan_trivia
+    monkeypatch.setattr(lexer, "scan_trivia", lambda data: scans.append(len(data)) or real(data))
+    symbols = server.symbols_answer(analysis, "utf-16")
+    keys = sum(len(s.children or []) for s in symbols if s.kind == 12)
+    assert keys > 100 and scans == [len(analysis.source.data)]
+    assert server.symbols_answer(analysis, "utf-16") is symbols, "kept on the analysis"
+    assert scans == [len(analysis.source.data)]

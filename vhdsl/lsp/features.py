@@ -420,13 +420,14 @@ _OTHER_STATEMENT = re.compile(rb"\b(?:duration|loop|once|interpolate|key|rate|fr
 _PREFIX = re.compile(r"(?:([A-Za-z_]\w*)\s*\.\s*)?([A-Za-z_]\w*)?$")
 
 
-def completion_context(text: str, offset: int) -> tuple[str, str | None, str] | None:
+def completion_context(text: str, offset: int, found=None) -> tuple[str, str | None, str] | None:
     """(skeleton name, joint or None, typed prefix) when byte ``offset`` of ``text`` is
     where a DOF reference goes — inside a key body or a channels list of a motion —
     else None. Reads the text, not the AST: while typing, the file rarely parses."""
     from vhdsl.syntax.lexer import scan_trivia
 
-    code = scan_trivia(text.encode("utf-8")).code(offset)
+    found = found if found is not None else scan_trivia(text.encode("utf-8"))  # ``found``: the text's trivia, if known
+    code = found.code(offset)
     motion = None
     for match in _MOTION.finditer(code):
         motion = match
@@ -470,10 +471,11 @@ def declarations_only(text: str) -> str:
     return b"\n".join(parts).decode("utf-8", errors="replace") + "\n"
 
 
-def completion(analysis: Analysis | None, text: str, offset: int) -> list[Completion]:
+def completion(analysis: Analysis | None, text: str, offset: int, found=None) -> list[Completion]:
     """Joint names, or after ``joint.`` that joint's DOF names, for the motion's
-    skeleton; ``analysis`` supplies the skeletons (the latest one that had them)."""
-    where = completion_context(text, offset)
+    skeleton; ``analysis`` supplies the skeletons (the latest one that had them);
+    ``found`` the text's trivia when the caller has it."""
+    where = completion_context(text, offset, found)
     if where is None or analysis is None:
         return []
     skeleton_name, joint_name, prefix = where

@@ -133,6 +133,9 @@ class Document:
     timer: asyncio.TimerHandle | None = None
     first: asyncio.Future | None = None
     published: set[str] = field(default_factory=set)
+    preparing: object = None  # the side thread's job that prepares the latest answers
+    source: SourceFile | None = None  # the current text, with its trivia once scanned
+    source_version: int | None = None
 
     @property
     def current(self) -> Analysis | None:
@@ -161,6 +164,18 @@ class VhServer(LanguageServer):
 
     def text_of(self, uri: str) -> str:
         return self.workspace.get_text_document(uri).source
+
+    def source_of(self, uri: str) -> SourceFile:
+        """The document's current text as a SourceFile, made once per version (so its
+        trivia is scanned once however many requests read it)."""
+        text_document = self.workspace.get_text_document(uri)
+        document = self.documents.get(uri)
+        if document is None:
+            return SourceFile(uri_to_path(uri), text_document.source)
+        if document.source is None or document.source_version != text_document.version or document.source.text != text_document.source:
+            document.source = SourceFile(uri_to_path(uri), text_document.source)
+            document.source_version = text_document.version
+        return document.source
 
     def range_of(self, source: SourceFile, span: Span) -> types.Range:
         return range_of(source, span, self.encoding)
@@ -227,7 +242,7 @@ class VhServer(LanguageServer):
             self.publish(document, by_file, version)
             if analysis.module is not None and not document.again:
                 # The outline and the folds, ready before the editor asks for them.
-                self.side.submit(self.prepare, analysis, self.encoding)
+                document.preparing = self.side.submit(self.prepare, analysis, self.encoding)
             for d in analysis.diagnostics:
                 if d.code == "VH920":
                     self.show(f"vhc: {d.message}", types.MessageType.Warning)
@@ -278,6 +293,14 @@ class VhServer(LanguageServer):
         if document.current is None and document.first is not None:
             await asyncio.shield(document.first)
         return document.current
+
+    async def prepared(self, uri: str, analysis: Analysis, key) -> None:
+        """Wait for the side thread if it is preparing ``key`` of ``analysis`` now
+        (rather than compute the same answer twice at once)."""
+        document = self.documents.get(uri)
+        job = document.preparing if document is not None else None
+        if key not in analysis.answers and job is not None and not job.done() and document.latest is analysis:
+            await asyncio.wrap_future(job)
 
     def in_side_thread(self, function, *args):
         return asyncio.get_running_loop().run_in_executor(self.side, function, *args)
@@ -349,11 +372,13 @@ async def definition(ls: VhServer, params: types.DefinitionParams) -> list[types
 
 @server.feature(types.TEXT_DOCUMENT_COMPLETION, types.CompletionOptions(trigger_characters=["."]))
 async def completion(ls: VhServer, params: types.CompletionParams) -> types.CompletionList:
+    from vhdsl.syntax.lexer import trivia
+
     uri = params.text_document.uri
-    text = ls.text_of(uri)
-    source = SourceFile(uri_to_path(uri), text)
-    at = offset(source, params.position.line, params.position.character, ls.encoding)
     await ls.analysis(uri)
+    source = ls.source_of(uri)
+    text = source.text
+    at = offset(source, params.position.line, params.position.character, ls.encoding)
     document = ls.documents.get(uri)
     current = document.with_skeletons if document is not None else None
     if current is None:
@@ -361,7 +386,7 @@ async def completion(ls: VhServer, params: types.CompletionParams) -> types.Comp
         # complete skeleton blocks alone (off the loop).
         declarations = features.declarations_only(text)
         current = await ls.in_side_thread(lambda: analyze_document(declarations, source.path, lint=False))
-    items = features.completion(current, text, at)
+    items = features.completion(current, text, at, trivia(source))
     kinds = {"joint": types.CompletionItemKind.Module, "dof": types.CompletionItemKind.Field}
     return types.CompletionList(
         is_incomplete=False,
@@ -408,13 +433,19 @@ def folding_answer(analysis: Analysis) -> list[types.FoldingRange]:
 @server.feature(types.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
 async def document_symbol(ls: VhServer, params: types.DocumentSymbolParams) -> list[types.DocumentSymbol]:
     analysis = await ls.analysis(params.text_document.uri)
-    return [] if analysis is None else symbols_answer(analysis, ls.encoding)
+    if analysis is None:
+        return []
+    await ls.prepared(params.text_document.uri, analysis, ("symbols", ls.encoding))
+    return symbols_answer(analysis, ls.encoding)
 
 
 @server.feature(types.TEXT_DOCUMENT_FOLDING_RANGE)
 async def folding_range(ls: VhServer, params: types.FoldingRangeParams) -> list[types.FoldingRange]:
     analysis = await ls.analysis(params.text_document.uri)
-    return [] if analysis is None else folding_answer(analysis)
+    if analysis is None:
+        return []
+    await ls.prepared(params.text_document.uri, analysis, "folding")
+    return folding_answer(analysis)
 
 
 @server.feature(
@@ -425,7 +456,7 @@ def code_action(ls: VhServer, params: types.CodeActionParams) -> list[types.Code
     """Quick fixes from the "did you mean" help of the diagnostics the client sends:
     replace the diagnostic's range by each suggestion (the first is preferred)."""
     uri = params.text_document.uri
-    source = SourceFile(uri_to_path(uri), ls.text_of(uri))
+    source = ls.source_of(uri)
     actions: list[types.CodeAction] = []
     for d in params.context.diagnostics:
         if d.source != "vhc":
