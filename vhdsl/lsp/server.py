@@ -14,7 +14,9 @@ completion, symbols, folding, code actions) is answered from the document's last
 finished analysis — the last one whose text parsed, when the latest does not — so it
 never waits for an analysis in progress; only the very first request on a document
 waits for its first analysis. Formatting, references and rename run in a second
-thread. Diagnostics in other files (a module the document uses) are published to
+thread, which also prepares each analysis's outline and folding ranges as soon as it
+ends (until they are ready, those two requests get the previous analysis's answer, as
+every request does while an analysis runs). Diagnostics in other files (a module the document uses) are published to
 those files and cleared when they go away.
 """
 
@@ -134,6 +136,7 @@ class Document:
     first: asyncio.Future | None = None
     published: set[str] = field(default_factory=set)
     preparing: object = None  # the side thread's job that prepares the latest answers
+    prepared: Analysis | None = None  # the latest analysis whose answers are ready
     source: SourceFile | None = None  # the current text, with its trivia once scanned
     source_version: int | None = None
 
@@ -242,7 +245,8 @@ class VhServer(LanguageServer):
             self.publish(document, by_file, version)
             if analysis.module is not None and not document.again:
                 # The outline and the folds, ready before the editor asks for them.
-                document.preparing = self.side.submit(self.prepare, analysis, self.encoding)
+                document.preparing = job = self.side.submit(self.prepare, analysis, self.encoding)
+                job.add_done_callback(lambda _: setattr(document, "prepared", analysis))
             for d in analysis.diagnostics:
                 if d.code == "VH920":
                     self.show(f"vhc: {d.message}", types.MessageType.Warning)
@@ -294,13 +298,17 @@ class VhServer(LanguageServer):
             await asyncio.shield(document.first)
         return document.current
 
-    async def prepared(self, uri: str, analysis: Analysis, key) -> None:
-        """Wait for the side thread if it is preparing ``key`` of ``analysis`` now
-        (rather than compute the same answer twice at once)."""
+    def answered(self, uri: str, analysis: Analysis, key) -> Analysis:
+        """The analysis to take answer ``key`` from: ``analysis`` itself, or — while
+        the side thread still prepares that answer for it — the previous analysis whose
+        answers are ready (the last good answer, as for every request)."""
         document = self.documents.get(uri)
-        job = document.preparing if document is not None else None
-        if key not in analysis.answers and job is not None and not job.done() and document.latest is analysis:
-            await asyncio.wrap_future(job)
+        if key in analysis.answers or document is None:
+            return analysis
+        job, ready = document.preparing, document.prepared
+        if job is not None and not job.done() and ready is not None and key in ready.answers:
+            return ready
+        return analysis
 
     def in_side_thread(self, function, *args):
         return asyncio.get_running_loop().run_in_executor(self.side, function, *args)
@@ -435,8 +443,7 @@ async def document_symbol(ls: VhServer, params: types.DocumentSymbolParams) -> l
     analysis = await ls.analysis(params.text_document.uri)
     if analysis is None:
         return []
-    await ls.prepared(params.text_document.uri, analysis, ("symbols", ls.encoding))
-    return symbols_answer(analysis, ls.encoding)
+    return symbols_answer(ls.answered(params.text_document.uri, analysis, ("symbols", ls.encoding)), ls.encoding)
 
 
 @server.feature(types.TEXT_DOCUMENT_FOLDING_RANGE)
@@ -444,8 +451,7 @@ async def folding_range(ls: VhServer, params: types.FoldingRangeParams) -> list[
     analysis = await ls.analysis(params.text_document.uri)
     if analysis is None:
         return []
-    await ls.prepared(params.text_document.uri, analysis, "folding")
-    return folding_answer(analysis)
+    return folding_answer(ls.answered(params.text_document.uri, analysis, "folding"))
 
 
 @server.feature(
