@@ -79,6 +79,9 @@ def test_initialize_advertises_every_feature():
         assert capabilities["hoverProvider"] and capabilities["definitionProvider"]
         assert capabilities["documentSymbolProvider"] and capabilities["documentFormattingProvider"]
         assert capabilities["completionProvider"]["triggerCharacters"] == ["."]
+        assert capabilities["referencesProvider"] and capabilities["foldingRangeProvider"]
+        assert capabilities["renameProvider"]  # with prepareProvider when the client supports it
+        assert capabilities["codeActionProvider"]["codeActionKinds"] == ["quickfix"]
         assert capabilities["positionEncoding"] == "utf-16"
         assert client.shutdown() == 0, "exit after shutdown ends the process cleanly"
     finally:

@@ -150,6 +150,11 @@ def test_references_of_a_dof_and_a_parameter(project, tmp_path):
 def test_rename_a_joint_everywhere_in_the_workspace(project):
     client, root = project
     doc, text = opened(client, root / "walk.vh")
+    at = dict(zip(("line", "character"), find(text, "knee.rx", shift=2)))
+    prepared = client.request("textDocument/prepareRename", {"textDocument": {"uri": doc}, "position": at})
+    line, character = find(text, "knee.rx")
+    assert prepared == {"range": {"start": {"line": line, "character": character}, "end": {"line": line, "character": character + 4}}, "placeholder": "knee"}
+    assert client.request("textDocument/prepareRename", {"textDocument": {"uri": doc}, "position": {"line": 3, "character": 5}}) is None
     edit = client.request(
         "textDocument/rename",
         {"textDocument": {"uri": doc}, "position": dict(zip(("line", "character"), find(text, "knee.rx"))), "newName": "genu"},
