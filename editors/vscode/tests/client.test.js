@@ -141,6 +141,22 @@ function makeVscode() {
       Object.assign(this, { name, detail, kind, range, selectionRange, children: [] });
     }
   }
+  // As in VS Code: hierarchical kinds, built by append() from Empty.
+  class CodeActionKind {
+    constructor(value) { this.value = value; }
+    append(part) { return new CodeActionKind(this.value ? `${this.value}.${part}` : part); }
+    contains(other) { return this.value === "" || other.value === this.value || other.value.startsWith(`${this.value}.`); }
+    intersects(other) { return this.contains(other) || other.contains(this); }
+  }
+  CodeActionKind.Empty = new CodeActionKind("");
+  for (const [name, value] of Object.entries({
+    QuickFix: "quickfix", Refactor: "refactor", RefactorExtract: "refactor.extract", RefactorInline: "refactor.inline",
+    RefactorMove: "refactor.move", RefactorRewrite: "refactor.rewrite", Source: "source",
+    SourceOrganizeImports: "source.organizeImports", SourceFixAll: "source.fixAll", Notebook: "notebook",
+  })) {
+    CodeActionKind[name] = new CodeActionKind(value);
+  }
+  const FoldingRangeKind = { Comment: 1, Imports: 2, Region: 3 };
   // Every other class the client may build: keeps its arguments.
   const generic = new Map();
   const genericClass = (name) => {
@@ -217,6 +233,7 @@ function makeVscode() {
   const exports = {
     version: "1.82.0",
     Disposable, EventEmitter, CancellationTokenSource, Uri, Position, Range, MarkdownString, Hover, TextEdit, Diagnostic, DocumentSymbol,
+    CodeActionKind, FoldingRangeKind,
     workspace: namespace({
       getConfiguration: configuration,
       workspaceFolders: undefined,
@@ -407,7 +424,8 @@ test("the extension starts `python -m vhdsl lsp` and VS Code gets every feature 
   assert.ok(client, String(fake.state.errors));
   assert.deepEqual(fake.state.errors, []);
   const capabilities = client.initializeResult.capabilities;
-  for (const name of ["hoverProvider", "definitionProvider", "completionProvider", "documentSymbolProvider", "documentFormattingProvider"]) {
+  for (const name of ["hoverProvider", "definitionProvider", "completionProvider", "documentSymbolProvider", "documentFormattingProvider",
+    "referencesProvider", "renameProvider", "codeActionProvider", "foldingRangeProvider"]) {
     assert.ok(capabilities[name], `the server does not advertise ${name}: ${JSON.stringify(capabilities)}`);
   }
   for (const name of [
@@ -416,6 +434,10 @@ test("the extension starts `python -m vhdsl lsp` and VS Code gets every feature 
     "registerCompletionItemProvider",
     "registerDocumentSymbolProvider",
     "registerDocumentFormattingEditProvider",
+    "registerReferenceProvider",
+    "registerRenameProvider",
+    "registerCodeActionsProvider",
+    "registerFoldingRangeProvider",
   ]) {
     const { selector } = fake.state.providers[name][0];
     assert.deepEqual(JSON.parse(JSON.stringify(selector)), [{ scheme: "file", language: "vh" }], name);
