@@ -298,16 +298,19 @@ class VhServer(LanguageServer):
             await asyncio.shield(document.first)
         return document.current
 
-    def answered(self, uri: str, analysis: Analysis, key) -> Analysis:
+    async def answered(self, uri: str, analysis: Analysis, key) -> Analysis:
         """The analysis to take answer ``key`` from: ``analysis`` itself, or — while
         the side thread still prepares that answer for it — the previous analysis whose
-        answers are ready (the last good answer, as for every request)."""
+        answers are ready (the last good answer, as for every request); with none
+        ready, the side thread's job is awaited rather than done twice at once."""
         document = self.documents.get(uri)
         if key in analysis.answers or document is None:
             return analysis
         job, ready = document.preparing, document.prepared
-        if job is not None and not job.done() and ready is not None and key in ready.answers:
-            return ready
+        if job is not None and not job.done():
+            if ready is not None and key in ready.answers:
+                return ready
+            await asyncio.wrap_future(job)
         return analysis
 
     def in_side_thread(self, function, *args):
@@ -443,7 +446,7 @@ async def document_symbol(ls: VhServer, params: types.DocumentSymbolParams) -> l
     analysis = await ls.analysis(params.text_document.uri)
     if analysis is None:
         return []
-    return symbols_answer(ls.answered(params.text_document.uri, analysis, ("symbols", ls.encoding)), ls.encoding)
+    return symbols_answer(await ls.answered(params.text_document.uri, analysis, ("symbols", ls.encoding)), ls.encoding)
 
 
 @server.feature(types.TEXT_DOCUMENT_FOLDING_RANGE)
@@ -451,7 +454,7 @@ async def folding_range(ls: VhServer, params: types.FoldingRangeParams) -> list[
     analysis = await ls.analysis(params.text_document.uri)
     if analysis is None:
         return []
-    return folding_answer(ls.answered(params.text_document.uri, analysis, "folding"))
+    return folding_answer(await ls.answered(params.text_document.uri, analysis, "folding"))
 
 
 @server.feature(
