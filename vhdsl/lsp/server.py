@@ -476,8 +476,8 @@ def code_action(ls: VhServer, params: types.CodeActionParams) -> list[types.Code
         if not re.fullmatch(r"[A-Za-z_][\w.]*", written):
             continue  # the range is not a name: nothing to replace it by
         for index, name in enumerate(features.suggestions(d.message)):
-            if name == written:
-                continue
+            if name == written or ("." in written) != ("." in name):
+                continue  # the same, or a suggestion for part of the range only
             edit = types.WorkspaceEdit(changes={uri: [types.TextEdit(range=d.range, new_text=name)]})
             actions.append(
                 types.CodeAction(
