@@ -117,6 +117,13 @@ def test_references_of_a_joint_across_the_workspace(project):
         {"textDocument": {"uri": doc}, "position": dict(zip(("line", "character"), find(text, "knee.rx"))), "context": {"includeDeclaration": False}},
     )
     assert len(without) == 3
+    skeleton = client.request(
+        "textDocument/references",
+        {"textDocument": {"uri": doc}, "position": dict(zip(("line", "character"), find(text, "of Leg", shift=4))), "context": {"includeDeclaration": True}},
+    )
+    assert sorted((Path(r["uri"]).name, r["range"]["start"]["line"]) for r in skeleton) == sorted(
+        [("leg.vh", find(leg, "skeleton Leg")[0]), ("walk.vh", find(text, "of Leg")[0]), ("kick.vh", find(kick, "of Leg")[0])]
+    )
 
 
 def test_references_of_a_dof_and_a_parameter(project, tmp_path):
