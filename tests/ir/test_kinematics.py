@@ -252,3 +252,30 @@ def test_positions_only_gives_the_same_numbers_and_rotations_on_demand(rng):
     assert "_rotations" not in lean.__dict__
     assert np.array_equal(lean.rotations, full.rotations)  # a second pass
     assert np.array_equal(lean.site_positions, full.site_positions)
+
+
+@pytest.mark.parametrize("frames, chunk", [(0, None), (1, None), (135, None), (137, 136), (1000, 7), (5000, None), (9000, 4096)])
+def test_layout_c_is_c_contiguous_and_equal_to_the_default(humanoid, rng, frames, chunk):
+    """layout="C" gives the same numbers, element for element, as C-ordered arrays —
+    across chunk sizes and frame counts that leave partial transposition blocks."""
+    q = rng.uniform(-3, 3, (frames, len(humanoid.dofs)))
+    qdot = rng.normal(size=q.shape)
+    default = humanoid.forward(q, qdot, chunk=chunk)
+    c = humanoid.forward(q, qdot, chunk=chunk, layout="C")
+    for name in ("positions", "rotations", "linear_velocities", "angular_velocities"):
+        a, b = getattr(default, name), getattr(c, name)
+        assert b.flags.c_contiguous and b.shape == a.shape, name
+        assert np.array_equal(a, b), name
+    if frames:
+        assert not default.rotations.flags.c_contiguous  # the default stays frames-last views
+    # Derived quantities work on the C-ordered storage too (summation order may differ by an ulp).
+    for name in ("com", "local_rotations", "local_positions", "site_positions", "com_velocity", "local_angular_velocities"):
+        assert np.allclose(getattr(default, name), getattr(c, name), rtol=0, atol=1e-14), name
+    lean = humanoid.forward(q, chunk=chunk, rotations=False, layout="C")
+    assert np.array_equal(lean.positions, default.positions) and lean.positions.flags.c_contiguous
+    assert np.array_equal(lean.rotations, default.rotations) and lean.rotations.flags.c_contiguous
+
+
+def test_an_unknown_layout_is_refused(humanoid):
+    with pytest.raises(ValueError, match="layout must be one of 'frames-last', 'C'"):
+        humanoid.forward(layout="F")

@@ -443,3 +443,26 @@ def test_a_branch_change_between_keys_happens_once_where_it_is_smallest():
     gimbal = np.argmin(np.abs(np.cos(values[:, 1])))
     assert abs(jumps[0] - gimbal) <= 1
     assert abs(rot.branch_switch(m.slerp_joints[0].quaternions[0], m.slerp_joints[0].quaternions[1], np.eye(3)) - t[gimbal]) < 1e-3
+
+
+def test_table_sincos_agrees_with_numpy(rng):
+    """The FK kernel's sin/cos (a table and a short polynomial): within 2.3e-16 of
+    numpy on ordinary angles, exact at the table's nodes, and numpy's own values
+    beyond the reduction's range, for inf and for NaN."""
+    x = np.concatenate([
+        rng.uniform(-np.pi, np.pi, 200_000), rng.uniform(-5999, 5999, 100_000), rng.normal(0, 1e-3, 1000),
+        [0.0, -0.0, np.pi, -np.pi, np.pi / 2, 2 * np.pi, 1e-300, 5e-324],
+        np.arange(-2048, 2048) * (2 * np.pi / 1024),  # the table's nodes and their neighbours
+    ])
+    s, c = rot.sincos(x)
+    assert np.abs(s - np.sin(x)).max() <= 2.3e-16 and np.abs(c - np.cos(x)).max() <= 2.3e-16
+    assert np.all(s[x == 0.0] == 0.0) and np.all(c[x == 0.0] == 1.0)
+    assert np.array_equal(s[x == 1e-300], [1e-300])
+    far = np.array([6000.0, -1e6, 1e300])
+    s, c = rot.sincos(far)
+    assert np.array_equal(s, np.sin(far)) and np.array_equal(c, np.cos(far))
+    with np.errstate(invalid="ignore"):
+        s, c = rot.sincos(np.array([np.inf, np.nan, 1.0]))
+    assert np.isnan(s[:2]).all() and np.isnan(c[:2]).all() and abs(s[2] - np.sin(1.0)) <= 1.2e-16
+    s, c = rot.sincos(rng.uniform(-3, 3, (4, 5, 6)))
+    assert s.shape == c.shape == (4, 5, 6)

@@ -5,8 +5,8 @@ per-joint steps once; :meth:`KinematicPlan.forward` then runs those steps over t
 frames in cache-sized chunks. There is no Python loop per frame: the loops are over
 chunks, joints and DOFs, and every operation inside acts on all frames of a chunk.
 
-How it stays fast (100,000 frames of the 37-DOF humanoid in about 0.1 s, ~3x a MuJoCo
-per-frame loop; benchmarks/fk.py):
+How it stays fast (100,000 frames of the 37-DOF humanoid in about 0.12 s of CPU, ~4x a
+MuJoCo per-frame loop; benchmarks/fk.py):
 
 * A rotation is held as per-frame column arrays, written in place in the output rows
   of the chunk, and a DOF about a coordinate axis updates only the two columns it
@@ -14,14 +14,17 @@ per-frame loop; benchmarks/fk.py):
   (N, 3, 3) or (N, 4, 4) matmul.
 * A joint without a rest rotation reads its parent's rows until its first DOF writes
   its own, so nothing is copied first.
-* sin and cos of every rotation DOF come from one vectorised tan of the half angle
-  (:func:`~vhdsl.ir.rotations.half_angle_sincos`); numpy's float64 sin/cos are
-  several times slower.
+* sin and cos of every rotation DOF come from one table-and-polynomial pass
+  (:class:`~vhdsl.ir.rotations.TableSinCos`), a few rows at a time so that its
+  scratch stays in cache; numpy's float64 sin, cos and tan are scalar libm calls on
+  AVX2 machines, about twice the cost.
 * One workspace serves every chunk: on this kind of machine a fresh temporary per
   operation costs more in page faults than the arithmetic itself.
 * Results are stored frames-last, (J, 3, N) and (J, 3 columns, 3 rows, N), so that
   each chunk writes contiguous rows; :class:`ForwardResult` exposes them as (N, J, 3)
-  and (N, J, 3, 3) views (call ``np.ascontiguousarray`` on one if C order matters).
+  and (N, J, 3, 3) views. ``layout="C"`` computes each chunk in a scratch block and
+  transposes it into C-ordered results (:func:`_transpose_chunk`, two passes that
+  stay in cache): cheaper than ``np.ascontiguousarray`` of the views afterwards.
 
 Velocities are the seed's Eq. 5, V^i = Ŝ^i_{i−1} V^{i−1} + n^i φ̇^i, applied DOF by DOF
 in the world frame: a rotation DOF adds (R a) q̇ to ω; a translation DOF by d = (R a) q
@@ -37,8 +40,12 @@ from functools import cached_property
 import numpy as np
 
 from vhdsl.ir.mass import centre_of_mass
+from vhdsl.ir.rotations import table_sincos
 
 DEFAULT_CHUNK = 4096  # frames: a joint's rows and its parent's (2 × 12 × 32 KiB) stay in L2
+LAYOUTS = ("frames-last", "C")  # how ForwardResult's arrays are stored (see forward)
+TRANSPOSE_BLOCK = 136  # frames per block of layout="C"'s two-pass transposition
+TRIG_BLOCK = 32768  # angles per sin/cos call: its 7 arrays (1.8 MiB) stay near L2
 
 _ROTATION, _TRANSLATION, _ROTATION_GENERAL, _TRANSLATION_GENERAL = range(4)
 
@@ -92,7 +99,11 @@ class KinematicPlan:
             self.steps.append((joint.parent, offset, rest, dofs))
 
     # ------------------------------------------------------------------ driver
-    def forward(self, q=None, qdot=None, *, chunk: int | None = None, rotations: bool = True) -> "ForwardResult":
+    def forward(
+        self, q=None, qdot=None, *, chunk: int | None = None, rotations: bool = True, layout: str = "frames-last"
+    ) -> "ForwardResult":
+        if layout not in LAYOUTS:
+            raise ValueError(f"layout must be one of {', '.join(map(repr, LAYOUTS))}, not {layout!r}")
         q = self._frames(q, "q")
         n = q.shape[0]
         with_velocity = qdot is not None
@@ -102,6 +113,11 @@ class KinematicPlan:
                 raise ValueError(f"qdot must have the shape of q {q.shape}, not {qdot.shape}")
         J = self.n_joints
         size = max(1, min(n, int(chunk or DEFAULT_CHUNK)))
+        # One workspace for all chunks: a fresh temporary per operation would cost a
+        # page fault per 4 KiB on every call, more than the arithmetic itself.
+        work = _Workspace(size, self.n_dofs, len(self.rotation_dofs), with_velocity)
+        if layout == "C":
+            return self._forward_c(q, qdot, size, rotations, work)
         positions = np.empty((J, 3, n))
         # (J, column, row, N): a column is 3 contiguous rows. Without ``rotations`` the
         # kernel keeps them for one chunk only, in a scratch block that stays in cache.
@@ -109,9 +125,6 @@ class KinematicPlan:
         scratch = None if rotations else np.empty((J, 3, 3, size))
         linear = np.empty((J, 3, n)) if with_velocity else None
         angular = np.empty((J, 3, n)) if with_velocity else None
-        # One workspace for all chunks: a fresh temporary per operation would cost a
-        # page fault per 4 KiB on every call, more than the arithmetic itself.
-        work = _Workspace(size, self.n_dofs, len(self.rotation_dofs), with_velocity)
         for start in range(0, n, size):
             stop = min(n, start + size)
             rot = stored[..., start:stop] if rotations else scratch[..., : stop - start]
@@ -120,6 +133,43 @@ class KinematicPlan:
             self._chunk(q, qdot, start, stop, positions[..., start:stop], rot, lin, ang, work)
         recompute = None if rotations else (lambda: self.forward(q, qdot, chunk=chunk)._rotations)
         return ForwardResult(self.skeleton, positions, stored, linear, angular, recompute=recompute)
+
+    def _forward_c(self, q, qdot, size, rotations, work) -> "ForwardResult":
+        """``layout="C"``: each chunk is computed frames-last in scratch blocks that
+        stay in cache, then transposed into C-ordered (N, J, …) results (see
+        :func:`_transpose_chunk`); nothing strides across the whole output, as
+        ``np.ascontiguousarray`` of the frames-last views would."""
+        n, J = q.shape[0], self.n_joints
+        with_velocity = qdot is not None
+        size = max(1, size // TRANSPOSE_BLOCK) * TRANSPOSE_BLOCK if size >= TRANSPOSE_BLOCK else size
+        positions = np.empty((n, J, 3))
+        stored = np.empty((n, J, 3, 3)) if rotations else None
+        linear = np.empty((n, J, 3)) if with_velocity else None
+        angular = np.empty((n, J, 3)) if with_velocity else None
+        pos_s, rot_s = np.empty((J, 3, size)), np.empty((J, 3, 3, size))
+        lin_s = np.empty((J, 3, size)) if with_velocity else None
+        ang_s = np.empty((J, 3, size)) if with_velocity else None
+        tmp = np.empty((max(1, size // TRANSPOSE_BLOCK), 9 * J, TRANSPOSE_BLOCK))
+        for start in range(0, n, size):
+            stop = min(n, start + size)
+            m = stop - start
+            lin = lin_s[..., :m] if with_velocity else None
+            ang = ang_s[..., :m] if with_velocity else None
+            self._chunk(q, qdot, start, stop, pos_s[..., :m], rot_s[..., :m], lin, ang, work)
+            _transpose_chunk(pos_s[..., :m], positions[start:stop], tmp)
+            if rotations:  # stored (J, column, row, m); wanted (m, J, row, column)
+                _transpose_chunk(rot_s[..., :m].transpose(0, 2, 1, 3), stored[start:stop], tmp)
+            if with_velocity:
+                _transpose_chunk(lin, linear[start:stop], tmp)
+                _transpose_chunk(ang, angular[start:stop], tmp)
+        # ForwardResult works on (J, …, N) arrays: hand it views of the C-ordered
+        # results; its public (N, …) properties then return those results themselves.
+        frames_last = (lambda a: None if a is None else a.transpose(1, 2, 0))
+        rot_view = None if stored is None else stored.transpose(1, 3, 2, 0)  # (J, column, row, N)
+        recompute = None if rotations else (lambda: self.forward(q, qdot, chunk=size, layout="C")._rotations)
+        return ForwardResult(
+            self.skeleton, frames_last(positions), rot_view, frames_last(linear), frames_last(angular), recompute=recompute
+        )
 
     def _frames(self, q, what: str) -> np.ndarray:
         if q is None:
@@ -137,27 +187,25 @@ class KinematicPlan:
         rows of this chunk (``pos`` (J, 3, n), ``rot`` (J, 3 columns, 3 rows, n), and
         ``lin`` / ``ang`` (J, 3, n) or None), so nothing is copied out afterwards."""
         n = stop - start
-        # Half angles, transposed to (D, n) in the same pass: each DOF's row contiguous.
-        half = work.half[:, :n]
-        np.multiply(q[start:stop].T, 0.5, out=half)
+        # The angles, transposed to (D, n) in the same pass: each DOF's row contiguous.
+        angles = work.angles[:, :n]
+        np.copyto(angles, q[start:stop].T)
         qdt = None
         if qdot is not None:
             qdt = work.qdot[:, :n]
             np.copyto(qdt, qdot[start:stop].T)
         if len(self.rotation_dofs):
-            # sin/cos of every rotation DOF at once from t = tan(q/2):
-            # sin = t·(2/(1+t²)), cos = 2/(1+t²) − 1 (see rotations.half_angle_sincos).
+            # sin/cos of every rotation DOF at once (rotations.TableSinCos).
             sines, cosines = work.sines[:, :n], work.cosines[:, :n]
             if isinstance(self.rotation_rows, slice):
-                np.tan(half[self.rotation_rows], out=sines)
+                x = angles[self.rotation_rows]
             else:
-                np.take(half, self.rotation_rows, axis=0, out=sines)
-                np.tan(sines, out=sines)
-            np.multiply(sines, sines, out=cosines)
-            cosines += 1.0
-            np.divide(2.0, cosines, out=cosines)
-            sines *= cosines
-            cosines -= 1.0
+                x = work.gathered[:, :n]
+                np.take(angles, self.rotation_rows, axis=0, out=x)
+            # A few rows at a time: the polynomial's scratch then stays in L2.
+            rows = work.trig_rows
+            for r in range(0, len(x), rows):
+                _SINCOS.into(x[r : r + rows], sines[r : r + rows], cosines[r : r + rows], work.trig)
         buf, sin_pair = work.buf[:, :n], work.pair[:, :, :n]
         for j, (parent, offset, rest, dofs) in enumerate(self.steps):
             R, p = rot[j], pos[j]
@@ -240,8 +288,9 @@ class KinematicPlan:
                         np.copyto(R, source)
                         source = R
                     if kind == _TRANSLATION:
-                        np.multiply(R[axis], half[d_index], out=buf)
-                        buf *= 2.0 * sign  # q = 2 · (q / 2)
+                        np.multiply(R[axis], angles[d_index], out=buf)
+                        if sign < 0:
+                            np.negative(buf, out=buf)
                         p += buf
                         if w is not None:
                             v += np.cross(w, buf, axis=0)
@@ -260,7 +309,7 @@ class KinematicPlan:
                             R[m] = old[0] * local[0][m] + old[1] * local[1][m] + old[2] * local[2][m]
                     else:
                         u = np.tensordot(axis, R, axes=(0, 0))
-                        step = u * (2.0 * half[d_index])
+                        step = u * angles[d_index]
                         p += step
                         if w is not None:
                             v += np.cross(w, step, axis=0) + u * qdt[d_index]
@@ -269,6 +318,7 @@ class KinematicPlan:
 
 
 _EYE_COLUMNS = np.eye(3)[:, :, None]
+_SINCOS = table_sincos()
 # Rotating about axis k mixes columns i = k+1 and j = k+2 (mod 3): c_i' = cos·c_i +
 # sin·c_j, c_j' = cos·c_j − sin·c_i. _PAIRS[k] views both columns at once in storage
 # order; _PAIR_ORDER[k] = (i, j); _POS[k] = where i sits in that view.
@@ -277,13 +327,42 @@ _PAIR_ORDER = {0: (1, 2), 1: (2, 0), 2: (0, 1)}
 _POS = {0: 0, 1: 1, 2: 0}
 
 
+def _transpose_chunk(src: np.ndarray, dst: np.ndarray, tmp: np.ndarray) -> None:
+    """Copy ``src`` (…, m) — frames last, each frame's row contiguous — into ``dst``
+    (m, …), C-contiguous, for one chunk.
+
+    numpy copies a transposed array element by element with one side strided, at
+    ~3.5 ns a value once the rows are more than a few KiB apart. Two passes are
+    cheaper: first runs of TRANSPOSE_BLOCK frames are copied contiguously into
+    ``tmp`` (blocks, entries, TRANSPOSE_BLOCK), then each small block, which fits in
+    L1, is transposed (~1 ns a value together). TRANSPOSE_BLOCK is not a power of two
+    because a power-of-two row stride maps the block's rows to the same cache sets.
+    """
+    m = src.shape[-1]
+    lead = src.shape[:-1]
+    block = TRANSPOSE_BLOCK
+    blocks = m // block
+    k = blocks * block
+    if blocks:
+        entries = int(np.prod(lead))
+        t = tmp.reshape(-1)[: blocks * entries * block].reshape(blocks, entries, block)
+        split = src[..., :k].reshape(lead + (blocks, block))
+        np.copyto(t.reshape((blocks,) + lead + (block,)), np.moveaxis(split, -2, 0))
+        np.copyto(dst[:k].reshape(blocks, block, entries), t.transpose(0, 2, 1))
+    if k < m:
+        np.copyto(dst[k:], np.moveaxis(src[..., k:], -1, 0))
+
+
 class _Workspace:
     """Scratch arrays for one :meth:`KinematicPlan.forward` call, sized for a chunk."""
 
     def __init__(self, size: int, dofs: int, rotations: int, with_velocity: bool):
-        self.half = np.empty((dofs, size))
+        self.angles = np.empty((dofs, size))
         self.sines = np.empty((rotations, size))
         self.cosines = np.empty((rotations, size))
+        self.gathered = np.empty((rotations, size))
+        self.trig_rows = max(1, TRIG_BLOCK // size)
+        self.trig = _SINCOS.workspace(self.trig_rows * size)
         self.buf = np.empty((3, size))
         self.pair = np.empty((2, 3, size))
         self.qdot = np.empty((dofs, size)) if with_velocity else None

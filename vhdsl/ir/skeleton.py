@@ -259,14 +259,23 @@ class SkeletonIR:
         return KinematicPlan(self)
 
     def forward(
-        self, q: ArrayLike | None = None, qdot: ArrayLike | None = None, *, chunk: int | None = None, rotations: bool = True
+        self,
+        q: ArrayLike | None = None,
+        qdot: ArrayLike | None = None,
+        *,
+        chunk: int | None = None,
+        rotations: bool = True,
+        layout: str = "frames-last",
     ) -> ForwardResult:
         """Forward kinematics for poses ``q`` (N, D) (or (D,) for one pose; None is
         the rest pose). With ``qdot`` (same shape) the velocities are computed in the
         same pass. ``rotations=False`` stores positions (and velocities) only — 9 fewer
         numbers per joint and frame — and computes rotations in a second pass if they
-        are asked for. Returns a :class:`~vhdsl.ir.kinematics.ForwardResult`."""
-        return self._plan.forward(q, qdot, chunk=chunk, rotations=rotations)
+        are asked for. ``layout="frames-last"`` (the fastest) returns (N, …) views onto
+        frames-last storage; ``layout="C"`` returns C-contiguous (N, J, 3) and
+        (N, J, 3, 3) arrays, equal element for element. Returns a
+        :class:`~vhdsl.ir.kinematics.ForwardResult`."""
+        return self._plan.forward(q, qdot, chunk=chunk, rotations=rotations, layout=layout)
 
     def rest_pose(self) -> ForwardResult:
         """Forward kinematics of q = 0 (one frame)."""
