@@ -1,9 +1,12 @@
 """Parser throughput: structural text, the dense frame form, and `vhc --version`.
 
-Run: ``python benchmarks/parse.py``. Prints MB/s for
+Run: ``python benchmarks/parse.py``. Prints MB/s (by wall and by CPU time: the
+machine may be shared) for
 
 * structural .vh text (skeletons and keyed motions, formatted as `vhc fmt` would,
-  with comments) parsed to the AST;
+  with comments) parsed to the AST, beside plain lark LALR (its own contextual lexer,
+  building a parse tree) on the same text and grammar: a reference in the same run;
+* a motion of 20,000 key blocks (the shape of big files);
 * the dense form (a 120 Hz frame table, 37 channels) parsed to the AST;
 * the same dense table parsed by plain lark LALR as ordinary tokens (a reference in
   the same run: what the table would cost without the one-token design);
@@ -15,6 +18,7 @@ from __future__ import annotations
 
 import math
 import os
+import statistics
 import subprocess
 import sys
 import time
@@ -62,6 +66,24 @@ def structural_text(joints: int = 400, keys: int = 2000) -> str:
     return "".join(parts)
 
 
+KEY_BLOCKS = 20_000
+
+
+def keyed_text(keys: int = KEY_BLOCKS) -> str:
+    """A skeleton and one motion of ``keys`` key blocks in canonical layout (the bulk
+    of big files: issue 14's 1M-key input is this shape)."""
+    joints = ["pelvis"] + [f"j{i}" for i in range(1, 20)]
+    parts = ["skeleton Big {\n  joint pelvis root {\n    at (0, 0.9, 0) m\n    dof tx, ty, tz, rx, ry, rz\n  }\n"]
+    for i in range(1, 20):
+        parts.append(f"  joint j{i} of {joints[(i - 1) // 2]} {{\n    at (0, -0.1, 0) m\n    dof rx, ry, rz\n  }}\n")
+    parts.append("}\n\nmotion take of Big {\n  duration 1000 s\n")
+    for k in range(keys):
+        a, b = joints[1 + k % 19], joints[1 + (k * 7) % 19]
+        parts.append(f"  key {k * 0.05:.2f} s {{ {a}.rx = {10 * math.sin(k):.2f} deg; {a}.rz = {-5 * math.cos(k):.2f} deg; {b}.ry = {k % 30} deg }}\n")
+    parts.append("}\n")
+    return "".join(parts)
+
+
 def dense_text(frames: int = 50_000, channels: int = 37) -> tuple[str, str]:
     import numpy as np
 
@@ -73,33 +95,54 @@ def dense_text(frames: int = 50_000, channels: int = 37) -> tuple[str, str]:
     return head + rows + "\n  |}\n}\n", rows
 
 
-def rate(fn, size: int, repeat: int = 3) -> float:
-    best = math.inf
+def rate(fn, size: int, repeat: int = 5) -> tuple[float, float]:
+    """(MB/s by wall time, MB/s by CPU time), median of ``repeat`` runs."""
+    walls, cpus = [], []
     for _ in range(repeat):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         fn()
-        best = min(best, time.perf_counter() - start)
-    return size / best / 1e6
+        walls.append(time.perf_counter() - start)
+        cpus.append(time.process_time() - start_cpu)
+    return size / statistics.median(walls) / 1e6, size / statistics.median(cpus) / 1e6
+
+
+def show(label: str, rates: tuple[float, float], note: str) -> None:
+    print(f"{label:34}{rates[0]:7.2f} MB/s wall {rates[1]:7.2f} MB/s CPU   {note}")
 
 
 def main() -> None:
+    from lark import Lark
+
+    from vhdsl.syntax.grammar import grammar_text
+
+    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}; medians of 5 runs")
     lark_parser()  # build (or load) the tables outside the timings
     structural = structural_text()
     size = len(structural.encode())
     module, problems = parse_source(SourceFile("structural.vh", structural))
     assert module is not None and not problems, problems
-    print(f"structural text : {rate(lambda: parse_source(SourceFile('s.vh', structural)), size):7.2f} MB/s  ({size / 1e6:.2f} MB)")
+    ours = rate(lambda: parse_source(SourceFile("s.vh", structural)), size)
+    show("structural text -> AST", ours, f"({size / 1e6:.2f} MB)")
+    # Reference: plain lark LALR (its contextual lexer, a parse tree, no AST) on the
+    # same text and grammar.
+    plain = Lark(grammar_text(), parser="lalr")
+    reference = rate(lambda: plain.parse(structural), size)
+    show("  plain lark LALR, same text", reference, f"(reference; ours / lark: {ours[0] / reference[0]:.2f}x wall, {ours[1] / reference[1]:.2f}x CPU)")
+
+    keys = keyed_text()
+    size = len(keys.encode())
+    module, problems = parse_source(SourceFile("keys.vh", keys))
+    assert module is not None and not problems, problems
+    show("key blocks -> AST", rate(lambda: parse_source(SourceFile("k.vh", keys)), size), f"({size / 1e6:.2f} MB: a motion of {KEY_BLOCKS:,} keys)")
 
     dense, rows = dense_text()
     size = len(dense.encode())
     module, problems = parse_source(SourceFile("dense.vh", dense))
     assert module is not None and not problems, problems
-    print(f"dense frames    : {rate(lambda: parse_source(SourceFile('d.vh', dense)), size):7.2f} MB/s  ({size / 1e6:.2f} MB)")
+    show("dense frames -> AST", rate(lambda: parse_source(SourceFile("d.vh", dense)), size, 3), f"({size / 1e6:.2f} MB)")
 
     # Reference: the same numbers as ordinary tokens through plain lark LALR.
-    from lark import Lark
-
-    reference = Lark(r"""
+    rows_parser = Lark(r"""
         start: row+
         row: NUMBER+ _NL
         _NL: /\n/
@@ -107,7 +150,7 @@ def main() -> None:
         %ignore " "
     """, parser="lalr")
     sample = "\n".join(rows.split("\n")[:5000]) + "\n"
-    print(f"plain lark rows : {rate(lambda: reference.parse(sample), len(sample), 1):7.2f} MB/s  (reference)")
+    show("  plain lark rows", rate(lambda: rows_parser.parse(sample), len(sample), 1), "(reference)")
 
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     best = math.inf
@@ -115,7 +158,7 @@ def main() -> None:
         start = time.perf_counter()
         subprocess.run([sys.executable, "-m", "vhdsl", "--version"], check=True, env=env, capture_output=True)
         best = min(best, time.perf_counter() - start)
-    print(f"vhc --version   : {best * 1000:7.1f} ms")
+    print(f"vhc --version   : {best * 1000:7.1f} ms (best of 10, wall)")
 
 
 if __name__ == "__main__":

@@ -89,44 +89,70 @@ class VhLexer(Lexer):
         text = lexer_state.text
         if not isinstance(text, str):  # a lark TextSlice
             text = text.text
-        match = _MASTER.match
-        keywords, punctuation = self.keywords, self.punctuation
-        position, size = 0, len(text)
-        while position < size:
-            found = match(text, position)
-            if found is None:
-                raise UnexpectedCharacters(text, position, 0, 0, allowed=self._accepted(parser_state), state=parser_state)
-            kind = found.lastgroup
-            end = found.end()
-            value = found.group()
-            if kind == "gap":
-                position = end
-                continue
-            if kind == "word":
-                accepts = self._accepted(parser_state)
-                keyword = keywords.get(value)
-                if keyword is not None and keyword in accepts:
-                    type_ = keyword
-                else:
-                    type_ = "NAME"
-                    for terminal, words in WORD_TERMINALS:
-                        if value in words and terminal in accepts:
-                            type_ = terminal
-                            break
-            elif kind == "number":
-                type_ = "NUMBER"
-                if value[0] == "." and "NUMBER" not in self._accepted(parser_state):
-                    # `knee.5` is `knee` `.` `5`, as the contextual lexer reads it: a
-                    # leading-dot number only where a number may stand.
-                    type_, value, end = punctuation["."], ".", position + 1
-            elif kind == "punct":
-                type_ = punctuation[value]
-            elif kind == "string":
-                type_ = "STRING"
-            else:
-                type_ = "FRAME_TABLE"
-            yield Token(type_, value, position, None, None, None, None, end)
+
+        def fail(position):
+            raise UnexpectedCharacters(text, position, 0, 0, allowed=self._accepted(parser_state), state=parser_state)
+
+        return scan(text, lambda: self._accepted(parser_state), self.keywords, self.punctuation, fail)
+
+
+_new_token = str.__new__
+
+
+def scan(text: str, accepted, keywords: dict[str, str], punctuation: dict[str, str], fail):
+    """The tokens of ``text``, one master-pattern match each. ``accepted()`` gives the
+    terminals the parser accepts now (asked for words and leading-dot numbers only);
+    ``fail(position)`` raises for a character that starts no token. Shared by
+    :class:`VhLexer` (inside lark's parser) and :mod:`.driver` (the fast path), so the
+    two cannot classify a word differently.
+
+    Tokens are built slot by slot (``Token`` is a str with slots): lark's constructor
+    costs several times as much, and there is one per token."""
+    match = _MASTER.match
+    position, size = 0, len(text)
+    while position < size:
+        found = match(text, position)
+        if found is None:
+            fail(position)
+        kind = found.lastgroup
+        end = found.end()
+        value = found.group()
+        if kind == "gap":
             position = end
+            continue
+        if kind == "word":
+            accepts = accepted()
+            keyword = keywords.get(value)
+            if keyword is not None and keyword in accepts:
+                type_ = keyword
+            else:
+                type_ = "NAME"
+                for terminal, words in WORD_TERMINALS:
+                    if value in words and terminal in accepts:
+                        type_ = terminal
+                        break
+        elif kind == "number":
+            type_ = "NUMBER"
+            if value[0] == "." and "NUMBER" not in accepted():
+                # `knee.5` is `knee` `.` `5`, as the contextual lexer reads it: a
+                # leading-dot number only where a number may stand.
+                type_, value, end = punctuation["."], ".", position + 1
+        elif kind == "punct":
+            type_ = punctuation[value]
+        elif kind == "string":
+            type_ = "STRING"
+        else:
+            type_ = "FRAME_TABLE"
+        token = _new_token(Token, value)
+        token.type = type_
+        token.value = value
+        token.start_pos = position
+        token.end_pos = end
+        token.line = token.column = token.end_line = token.end_column = None
+        resume = yield token
+        # The fast path may consume a whole statement after this token and send
+        # where scanning resumes.
+        position = end if resume is None else resume
 
 
 # ---------------------------------------------------------------------- comments

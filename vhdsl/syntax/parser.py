@@ -13,6 +13,7 @@ Raw lark failures are turned into VH0xx diagnostics by :mod:`.errors`;
 
 from __future__ import annotations
 
+import re
 import threading
 
 from lark import Lark, Token
@@ -21,6 +22,7 @@ from lark.exceptions import UnexpectedInput
 from vhdsl.diagnostics import Diagnostic
 from vhdsl.source import SourceFile, Span
 from vhdsl.syntax import ast
+from vhdsl.syntax.driver import FastParser
 from vhdsl.syntax.frames import read_frame_table
 from vhdsl.syntax.grammar import grammar_text
 from vhdsl.syntax.lexer import VhLexer
@@ -473,6 +475,79 @@ def lark_parser() -> Lark:
     return _parser
 
 
+# ---------------------------------------------------------------------- the key line
+# Keyed motions are the bulk of big files, and nearly every key is one line of
+# `key TIME { joint.dof = [-]NUMBER UNIT; ... }`. That form is read here with one regex
+# match and built into exactly the nodes (and spans) the rules key_decl, assignment,
+# dof_ref, quantity and neg build (tests/syntax/test_fast_path.py compares the two on
+# generated keys). Anything else — a comment or a line break inside, an expression, a
+# name that the lexer would not read as NAME.DOF_AXIS — does not match, and the key is
+# parsed token by token. Only for ASCII text, where character and byte offsets agree.
+_NUM = r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
+_UNIT = r"(?:(?:cycle|deg|rad|cm|mm|ms|kg|Hz|BM|in|m|s|H)(?![A-Za-z0-9_])|%)"
+
+
+def _assignment_pattern(groups: bool) -> str:
+    """`joint.dof = [-]NUMBER [UNIT]`, with named groups or without (to repeat it)."""
+    g = (lambda name: f"?P<{name}>") if groups else (lambda name: "?:")
+    return (
+        rf"({g('name')}[A-Za-z_][A-Za-z0-9_]*)\.({g('axis')}[rt][xyz])(?![A-Za-z0-9_])[ \t]*=[ \t]*"
+        rf"({g('minus')}-[ \t]*)?({g('number')}{_NUM})(?:[ \t]*({g('unit')}{_UNIT}))?"
+    )
+
+
+_ONE = _assignment_pattern(groups=False)
+_KEY_LINE = re.compile(
+    rf"key[ \t]+(?P<number>{_NUM})(?:[ \t]*(?P<unit>{_UNIT}))?[ \t]*\{{[ \t]*"
+    rf"(?P<body>{_ONE}(?:[ \t]*[;,][ \t]*{_ONE})*(?:[ \t]*[;,])?)?[ \t]*\}}"
+)
+_ASSIGNMENT = re.compile(_assignment_pattern(groups=True))
+
+
+def _read_key_line(text: str, position: int):
+    found = _KEY_LINE.match(text, position)
+    if found is None:
+        return None
+    path = _builder.source.path
+    end = found.end()
+    assignments = []
+    body = found.start("body")
+    if body >= 0:
+        for item in _ASSIGNMENT.finditer(text, body, found.end("body")):
+            name_start, axis_end = item.start("name"), item.end("axis")
+            target = _make(
+                ast.DofRef,
+                span=Span(path, name_start, axis_end),
+                joint=_make(ast.Ident, span=Span(path, name_start, item.end("name")), value=item.group("name")),
+                dof=item.group("axis"),
+            )
+            value = _quantity(path, item)
+            if item.start("minus") >= 0:
+                value = _make(ast.Neg, span=Span(path, item.start("minus"), value.span[2]), operand=value)
+                _builder.depths[id(value)] = 2
+            assignments.append(_make(ast.Assignment, span=Span(path, name_start, value.span[2]), target=target, value=value))
+    node = _make(ast.KeyDecl, span=Span(path, position, end), time=_quantity(path, found), assignments=assignments)
+    return node, end
+
+
+def _quantity(path: str, found) -> ast.Quantity:
+    unit = found.group("unit")
+    stop = found.end("unit") if unit is not None else found.end("number")
+    return _make(ast.Quantity, span=Span(path, found.start("number"), stop), value=float(found.group("number")), unit=unit)
+
+
+_SHORTCUTS = {"KEY": ("key_decl", _read_key_line)}
+
+_fast: FastParser | None = None
+
+
+def _fast_parser() -> FastParser:
+    global _fast
+    if _fast is None:
+        _fast = FastParser(lark_parser())
+    return _fast
+
+
 def parse_source(source: SourceFile) -> tuple[ast.Module | None, list[Diagnostic]]:
     """Parse one source file. Returns (module, []) or (None, [the syntax error])."""
     from vhdsl.syntax.errors import syntax_diagnostic
@@ -482,6 +557,13 @@ def parse_source(source: SourceFile) -> tuple[ast.Module | None, list[Diagnostic
         _builder.source = source
         _builder.to_byte = None if source.is_ascii else source.char_to_byte
         _builder.depths = {}
+        try:
+            # The fast loop first; anything it cannot finish is parsed again by lark's
+            # own loop below, which words the diagnostic (see .driver).
+            shortcuts = _SHORTCUTS if _builder.to_byte is None else None
+            return _fast_parser().parse(source.text, shortcuts), []
+        except Exception:
+            _builder.depths = {}
         try:
             return parser.parse(source.text), []
         except UnexpectedInput as error:

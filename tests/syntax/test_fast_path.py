@@ -1,0 +1,127 @@
+"""The fast parse path (vhdsl/syntax/driver.py and the key-line reader in parser.py)
+against lark's own LALR loop: the same AST, spans included, on generated key lines
+in many layouts, on every example and stdlib file; and the same diagnostics on broken
+input, because a failed fast parse is parsed again by lark's loop."""
+
+from __future__ import annotations
+
+import random
+from pathlib import Path
+
+import pytest
+
+import vhdsl.syntax.parser as parser
+from vhdsl.source import SourceFile
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def slow_parse(text: str, path: str = "t.vh"):
+    """lark's own loop and VhLexer, as parse_source ran before the fast path."""
+    source = SourceFile(path, text)
+    lark = parser.lark_parser()
+    with parser._lock:
+        parser._builder.source = source
+        parser._builder.to_byte = None if source.is_ascii else source.char_to_byte
+        parser._builder.depths = {}
+        return lark.parse(text)
+
+
+def fast_parse(text: str, path: str = "t.vh"):
+    module, problems = parser.parse_source(SourceFile(path, text))
+    assert not problems, problems
+    return module
+
+
+TAB, NEWLINE = "\t", "\n"
+SKELETON = "skeleton S {\n  joint pelvis root {\n    dof tx, rx, ry, rz\n  }\n  joint knee of pelvis {\n    dof rx, ry, rz\n  }\n}\n"
+
+
+def key_lines(rng: random.Random, n: int) -> list[str]:
+    """Key lines in layouts the one-match reader takes and layouts it must leave to
+    the token-by-token parse (comments, line breaks, expressions, signs)."""
+    numbers = ["0", "1", "0.5", "12.25", ".5", "5.", "1e2", "2.5E-1", "007"]
+    units = ["", " deg", "deg", " rad", " m", " cm", "%", " %", " s", " ms"]
+    lines = []
+    for _ in range(n):
+        parts = []
+        for _ in range(rng.randint(0, 4)):
+            sign = rng.choice(["", "", "-", "- ", "-  "])
+            value = rng.choice([f"{sign}{rng.choice(numbers)}{rng.choice(units)}", "2 * 3 deg", "(1 deg)", "+1 deg", "--1 deg", "x"])
+            joint, axis = rng.choice(["pelvis", "knee", "rest", "key", "at"]), rng.choice(["rx", "ry", "rz", "tx"])
+            before, after = rng.choice(["", " ", "  "]), rng.choice(["", " ", TAB])
+            parts.append(f"{joint}.{axis}{before}={after}{value}")
+        separators = [rng.choice([";", ",", " ;", "; ", ",  "]) for _ in parts]
+        body = "".join(p + (s if i < len(parts) - 1 else "") for i, (p, s) in enumerate(zip(parts, separators)))
+        if parts and rng.random() < 0.3:
+            body += rng.choice([";", ",", " ;"])
+        gap = rng.choice([" ", "", "  ", TAB, " /* c */ ", NEWLINE + "    "])
+        time = f"{rng.choice(numbers)}{rng.choice(['', ' s', 's', ' ms', ' %', ' cycle'])}"
+        end = rng.choice([" ", "", " // end" + NEWLINE])
+        lines.append(f"  key {time}{rng.choice([' ', ''])}{{{gap}{body}{end}}}" + NEWLINE)
+    return lines
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_generated_key_lines_parse_to_the_same_ast_with_spans(seed):
+    rng = random.Random(seed)
+    lines = key_lines(rng, 300)
+    ok = []
+    for line in lines:  # keep the lines that lark's loop accepts (the others are errors)
+        text = SKELETON + "motion m of S {\n  duration 1 s\n" + line + "}\n"
+        try:
+            slow_parse(text)
+        except Exception:
+            continue
+        ok.append(line)
+    assert len(ok) > 100  # most generated lines are valid
+    text = SKELETON + "motion m of S {\n  duration 1 s\n" + "".join(ok) + "}\n"
+    assert fast_parse(text).to_json() == slow_parse(text).to_json()
+    taken = sum(1 for line in ok if parser._KEY_LINE.match(line.strip()))
+    assert 0 < taken < len(ok)  # both the one-match reader and the fallback were exercised
+
+
+def test_every_example_and_stdlib_file_parses_the_same():
+    paths = sorted((ROOT / "examples").glob("*.vh")) + sorted((ROOT / "stdlib").glob("*.vh")) + sorted((ROOT / "tests").rglob("*.vh"))
+    compared = 0
+    for path in paths:
+        text = path.read_text(encoding="utf-8")
+        try:
+            expected = slow_parse(text, str(path)).to_json()
+        except Exception:
+            continue  # an error fixture: see the next test
+        assert fast_parse(text, str(path)).to_json() == expected, path
+        compared += 1
+    assert compared > 20
+
+
+def test_non_ascii_text_takes_the_token_path_with_byte_spans():
+    text = SKELETON + "// é\nmotion m of S {\n  duration 1 s\n  key 0.5 s { knee.rx = -5 deg }\n}\n"
+    assert fast_parse(text).to_json() == slow_parse(text).to_json()
+
+
+@pytest.mark.parametrize(
+    "line",
+    [
+        "key 0.5 s { knee.rx = 5 deg;; }",
+        "key 0.5 s { knee.qx = 5 deg }",
+        "key 0.5 s { knee.rx = 5 degx }",
+        "key 0.5 s { knee.rx = 5 deg ",
+        "key { knee.rx = 5 deg }",
+        "key 0.5 s { knee.rx 5 deg }",
+    ],
+)
+def test_broken_keys_get_lark_s_diagnostic(line):
+    """A failed fast parse falls back to lark's loop: the diagnostic is exactly the one
+    lark's loop gives (errors.syntax_diagnostic over its exception)."""
+    from lark.exceptions import UnexpectedInput
+
+    from vhdsl.syntax.errors import syntax_diagnostic
+
+    text = SKELETON + "motion m of S {\n  duration 1 s\n  " + line + "\n}\n"
+    source = SourceFile("t.vh", text)
+    with pytest.raises(UnexpectedInput) as raised:
+        slow_parse(text)
+    expected = syntax_diagnostic(source, raised.value, parser.lark_parser())
+    module, problems = parser.parse_source(SourceFile("t.vh", text))
+    assert module is None and problems == [expected]
