@@ -1,17 +1,22 @@
-"""`vhc lint` throughput: 500 motion files with ``-j 2`` (the issue's target: < 10 s).
+"""`vhc lint` throughput and its -j scaling: 500 motion files (issue 15's goal: ``-j 2``
+in at most 2 s on an idle machine, and a speed-up over ``-j 1``).
 
-Run: ``python benchmarks/lint.py [N] [JOBS]`` (default 500 files, 2 jobs). Writes N
+Run: ``python benchmarks/lint.py [N] [JOBS,...]`` (default 500 files, ``1,2,4``). Writes N
 motion files to a temporary folder — copies of the examples (walk, gymnastics, the
 seed's right leg, the mocap sample) with their key values nudged so that no two
 files are identical, each using the stdlib Humanoid or declaring its own skeleton —
-then times a fresh ``vhc lint -j JOBS --format concise`` process over the folder (best
-of 3, wall clock, process start and imports included) and prints files per second.
+then times a fresh ``vhc lint -j JOBS --format concise`` process over the folder for
+each JOBS, interleaved, 3 times (medians; wall clock with process start and imports,
+and the CPU time of the command and its workers), checks that every -j finds the same,
+and prints files per second, the speed-up over the first JOBS and the load average.
 """
 
 from __future__ import annotations
 
 import os
 import re
+import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -37,29 +42,43 @@ def variants(n: int, folder: Path) -> list[Path]:
 
 def main() -> int:
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 500
-    jobs = sys.argv[2] if len(sys.argv) > 2 else "2"
+    job_counts = sys.argv[2].split(",") if len(sys.argv) > 2 else ["1", "2", "4"]
+    runs = 3
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         variants(n, folder)
         env = dict(os.environ, PYTHONPATH=str(ROOT))
         env.pop("GITHUB_ACTIONS", None)
-        times = []
-        for _ in range(3):
-            start = time.perf_counter()
-            result = subprocess.run(
-                [sys.executable, "-m", "vhdsl", "lint", "-j", jobs, "--format", "concise", "--no-progress", str(folder)],
-                env=env,
-                capture_output=True,
-                text=True,
-            )
-            times.append(time.perf_counter() - start)
-            if result.returncode not in (0, 1):
-                sys.stderr.write(result.stderr)
-                return 1
-        best = min(times)
-        findings = len(result.stdout.splitlines())
-        print(f"vhc lint -j {jobs}: {n} files in {best:.2f} s ({n / best:.0f} files/s), {findings} findings, exit {result.returncode}")
-        return 0 if best < 10.0 or n != 500 else 1
+        walls = {j: [] for j in job_counts}
+        cpus = {j: [] for j in job_counts}
+        outputs = {}
+        for _ in range(runs):
+            for jobs in job_counts:  # interleaved, so that load changes hit every -j alike
+                before = resource.getrusage(resource.RUSAGE_CHILDREN)
+                start = time.perf_counter()
+                result = subprocess.run(
+                    [sys.executable, "-m", "vhdsl", "lint", "-j", jobs, "--format", "concise", "--no-progress", str(folder)],
+                    env=env,
+                    capture_output=True,
+                    text=True,
+                )
+                walls[jobs].append(time.perf_counter() - start)
+                after = resource.getrusage(resource.RUSAGE_CHILDREN)
+                cpus[jobs].append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+                if result.returncode not in (0, 1):
+                    sys.stderr.write(result.stderr)
+                    return 1
+                outputs[jobs] = result.stdout
+        if len(set(outputs.values())) != 1:
+            print("the findings differ between job counts", file=sys.stderr)
+            return 1
+        findings = len(next(iter(outputs.values())).splitlines())
+        print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}; {os.cpu_count()} CPUs; {n} files, {findings} findings (the same for every -j); medians of {runs}")
+        base = statistics.median(walls[job_counts[0]])
+        for jobs in job_counts:
+            wall, cpu = statistics.median(walls[jobs]), statistics.median(cpus[jobs])
+            print(f"vhc lint -j {jobs}: {wall:6.2f} s wall ({n / wall:5.0f} files/s), {cpu:6.2f} s CPU (all processes); speed-up over -j {job_counts[0]}: {base / wall:.2f}x")
+        return 0
 
 
 if __name__ == "__main__":
