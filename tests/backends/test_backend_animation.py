@@ -204,3 +204,57 @@ def test_dh_placed_joints_compile_exactly(tmp_path):
     keys = {j.name: j for j in animate(mo).joints}
     assert all(j.exact for j in keys.values())
     assert world_error(mo, keys, np.linspace(0, 1, 201)) < 1e-12
+
+
+HOSTILE = """
+skeleton H(height = 1 m) {
+    joint base root { at (0, 1, 0) m; dof tx, rz, ty, rx
+        segment b { length 0.2 m; direction (0, -1, 0) } }
+    joint l_arm of base { at (0.1, 0, 0) m; orient (1, 1, 0) 35 deg; dof ry, tx, rz, rx
+        segment l_a { length 0.3 m; direction (1, 0, 0) } }
+    mirror l_arm
+    joint link of base { dh a 0.3 m, alpha 60 deg, d 0.05 m, theta 15 deg; dof rz, tz }
+}
+"""
+
+
+def test_local_quaternions_are_local_transforms_without_matrices():
+    """Orient, dh, mirrored (negated) axes, translations before, between and after
+    rotations: the quaternion path gives the matrix path's rotations and the same
+    translations, for poses far from rest."""
+    from types import SimpleNamespace
+
+    from vhdsl.backends.local import local_quaternions, local_transforms
+    from vhdsl.ir import rotations as rot
+
+    program, diagnostics, sources = check_text(HOSTILE)
+    assert program is not None, [d.message for d in diagnostics]
+    sk = Model(program, diagnostics, sources).skeleton("H")
+    q = np.random.default_rng(5).uniform(-3.0, 3.0, (200, len(sk.dofs)))
+    joints = list(range(len(sk.joints)))
+    by_matrix, by_quaternion = local_transforms(sk, q, joints), local_quaternions(sk, q, joints)
+    for j in joints:
+        np.testing.assert_allclose(rot.quaternion_to_matrix(by_quaternion[j][0]), by_matrix[j][0], atol=1e-12)
+        np.testing.assert_allclose(by_quaternion[j][1], by_matrix[j][1], atol=1e-12)
+    # general axes (reachable from the IR's API, not the language) take the general product
+    general = SimpleNamespace(
+        joints=[SimpleNamespace(dofs=[0, 1, 2])],
+        rest_rotations=[rot.axis_angle_matrix(np.array([0.0, 0.6, 0.8]), 0.7)],
+        offsets=[np.array([0.1, 0.2, 0.3])],
+        dof_axis=[np.array([0.48, 0.6, 0.64]), np.array([0.0, 0.0, -1.0]), np.array([0.6, 0.0, 0.8])],
+        dof_kind=["rotation", "rotation", "translation"],
+    )
+    qg = q[:, :3]
+    (mr, mt), (qr, qt) = local_transforms(general, qg, [0])[0], local_quaternions(general, qg, [0])[0]
+    np.testing.assert_allclose(rot.quaternion_to_matrix(qr), mr, atol=1e-12)
+    np.testing.assert_allclose(qt, mt, atol=1e-12)
+
+
+def test_axis_angle_of_quaternions_is_axis_angle_of_their_matrices():
+    from vhdsl.ir import rotations as rot
+
+    rng = np.random.default_rng(8)
+    quats = rng.normal(size=(500, 4))
+    quats /= np.linalg.norm(quats, axis=1)[:, None]
+    quats[:3] = [[1, 0, 0, 0], [-1, 0, 0, 0], [0.5, 0.5, 0.5, 0.5]]
+    np.testing.assert_allclose(axis_angle(quats), axis_angle(rot.quaternion_to_matrix(quats)), atol=1e-12)

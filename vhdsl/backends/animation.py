@@ -37,10 +37,11 @@ them in H-Anim's convention (:func:`hanim_fields`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
-from vhdsl.backends.local import local_transforms
+from vhdsl.backends.local import local_quaternions, local_transforms
 from vhdsl.ir import rotations as rot
 
 DEFAULT_FPS = 30.0
@@ -53,19 +54,35 @@ _MAX_SPLITS = 4  # rounds of midpoint keys before a joint counts as not exact
 
 @dataclass(frozen=True)
 class JointKeys:
-    """The keys of one animated joint. ``times`` (K,) s in [0, duration];
-    ``rotations`` (K, 3, 3) local rotations or None; ``translations`` (K, 3) local
-    translations (m) or None; ``exact`` whether the browser reproduces the IR between
-    keys too (else only at them); ``candidates`` how many keys the motion itself had
-    for this joint."""
+    """The keys of one animated joint. ``times`` (K,) s in [0, duration]; ``turns``
+    the local rotations at those times or None — (K, 3, 3) matrices, or (K, 4) unit
+    quaternions (w, x, y, z) where the pass computed them so (a frame table: no matrix
+    per frame), read either way through :attr:`rotations` / :attr:`quaternions`;
+    ``translations`` (K, 3) local translations (m) or None; ``exact`` whether the
+    browser reproduces the IR between keys too (else only at them); ``candidates``
+    how many keys the motion itself had for this joint."""
 
     joint: int
     name: str
     times: np.ndarray
-    rotations: np.ndarray | None
+    turns: np.ndarray | None
     translations: np.ndarray | None
     exact: bool
     candidates: int
+
+    @cached_property
+    def rotations(self) -> np.ndarray | None:
+        """(K, 3, 3) local rotation matrices, or None."""
+        if self.turns is None or self.turns.shape[-1] == 3:
+            return self.turns
+        return rot.quaternion_to_matrix(self.turns)
+
+    @cached_property
+    def quaternions(self) -> np.ndarray | None:
+        """(K, 4) local rotations as unit quaternions (w, x, y, z), or None."""
+        if self.turns is None or self.turns.shape[-1] == 4:
+            return self.turns
+        return rot.matrix_to_quaternion(self.turns)
 
 
 @dataclass(frozen=True)
@@ -101,6 +118,8 @@ class _Poses:
 
     def at(self, times: np.ndarray) -> np.ndarray:
         times = np.asarray(times, dtype=float)
+        if times is self.times or (len(times) == len(self.times) and np.array_equal(times, self.times)):
+            return self.values  # the whole last batch again (every joint of a frame table)
         if len(self.times) and len(times):
             idx = np.clip(np.searchsorted(self.times, times), 0, len(self.times) - 1)
             if np.array_equal(self.times[idx], times):
@@ -281,6 +300,11 @@ def _dense_keys(motion, skeleton, poses, plans, dof_times, duration: float, fps:
     :data:`SAMPLED_TOLERANCE` × height (a rotation error counted times the joint's
     :func:`reach`) gets its midpoint as a key, up to :data:`_MAX_REFINE` times, each
     round evaluating only the new midpoints of the intervals just split.
+
+    Rotations stay quaternions from the DOFs to the keys
+    (:func:`~vhdsl.backends.local.local_quaternions`): the check needs nothing else
+    (the browser's halfway slerp is a normalised sum) and the text back ends write
+    axis–angle from them, so no (N, 3, 3) matrix is built per frame.
     """
     exact = _exact_by_structure(skeleton, motion, poses, plans, dof_times, duration)
     frames = motion.key_times()
@@ -289,9 +313,11 @@ def _dense_keys(motion, skeleton, poses, plans, dof_times, duration: float, fps:
     flags = {joint.index: (r, t) for joint, _, r, t in plans}
     tolerance = SAMPLED_TOLERANCE * height
     lever = reach(skeleton) if rest else None
-    q_frames = poses.at(frames)
-    at_frames = local_transforms(skeleton, q_frames, rest) if rest else {}
-    keys: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {j: (frames, *at_frames[j]) for j in rest}
+    exact_times = {j: t for j, t in exact.items()}
+    # Every joint keyed at the frames themselves is evaluated there once, together.
+    at_frames = [j for j in rest] + [j for j, t in exact_times.items() if len(t) == len(frames) and np.array_equal(t, frames)]
+    local = local_quaternions(skeleton, poses.at(frames), at_frames) if at_frames else {}
+    keys: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {j: (frames, *local[j]) for j in at_frames}
     # Intervals still to check, per joint: (left key index) into that joint's keys.
     pending = {j: np.arange(len(frames) - 1) for j in rest}
     for _ in range(_MAX_REFINE):
@@ -299,26 +325,27 @@ def _dense_keys(motion, skeleton, poses, plans, dof_times, duration: float, fps:
         if not pending:
             break
         mids_of = {j: 0.5 * (keys[j][0][i] + keys[j][0][i + 1]) for j, i in pending.items()}
-        union = np.unique(np.concatenate(list(mids_of.values())))
-        local = local_transforms(skeleton, motion.sample(times=union).values, list(pending))
+        union = mids_of[next(iter(mids_of))]
+        if any(m is not union and not np.array_equal(m, union) for m in mids_of.values()):
+            union = np.unique(np.concatenate(list(mids_of.values())))
+        at_mids = local_quaternions(skeleton, motion.sample(times=union).values, list(pending))
         following = {}
         for j, left in pending.items():
-            t, rk, pk = keys[j]
+            t, qk, pk = keys[j]
             has_r, has_t = flags[j]
             m = mids_of[j]
-            mi = np.searchsorted(union, m)
-            rm, pm = local[j][0][mi], local[j][1][mi]
+            mi = slice(None) if m is union else np.searchsorted(union, m)
+            qm, pm = at_mids[j][0][mi], at_mids[j][1][mi]
             error = np.zeros(len(m))
             if has_r:
                 # The browser's slerp halfway along the shorter arc is the normalised
                 # sum of the two keys' quaternions (the second's sign matched to the
-                # first); the angle to the IR's is 2·acos |⟨q_browser, q_IR⟩|.
-                qk = _quaternions(rk)
+                # first); the angle to the IR's is 2·acos |<q_browser, q_IR>|.
                 q0, q1 = qk[left], qk[left + 1]
-                q1 = q1 * np.where(np.einsum("ij,ij->i", q0, q1) < 0.0, -1.0, 1.0)[:, None]
-                half = q0 + q1
-                half /= np.linalg.norm(half, axis=1)[:, None]
-                cos = np.abs(np.einsum("ij,ij->i", half, _quaternions(rm)))
+                dot = np.einsum("ij,ij->i", q0, q1)
+                half = q0 + q1 * np.where(dot < 0.0, -1.0, 1.0)[:, None]
+                # |q0 ± q1|² = 2 (1 + |dot|) for unit keys: no second norm pass
+                cos = np.abs(np.einsum("ij,ij->i", half, qm)) / np.sqrt(2.0 * (1.0 + np.abs(dot)))
                 error += 2.0 * np.arccos(np.minimum(cos, 1.0)) * lever[j]
             if has_t:
                 error += np.linalg.norm(0.5 * (pk[left] + pk[left + 1]) - pm, axis=-1)
@@ -328,22 +355,22 @@ def _dense_keys(motion, skeleton, poses, plans, dof_times, duration: float, fps:
             # Insert the bad midpoints after their left keys, then check both halves.
             where = left[bad] + 1
             t = np.insert(t, where, m[bad])
-            rk = np.insert(rk, where, rm[bad], axis=0)
+            qk = np.insert(qk, where, qm[bad], axis=0)
             pk = np.insert(pk, where, pm[bad], axis=0)
-            keys[j] = (t, rk, pk)
+            keys[j] = (t, qk, pk)
             new = where + np.arange(len(where))  # their indices after insertion
             following[j] = np.sort(np.concatenate([new - 1, new]))
         pending = following
-    exact_keys = {}
-    if exact:
-        union = np.unique(np.concatenate(list(exact.values())))
-        local = local_transforms(skeleton, poses.at(union), list(exact))
-        for j, t in exact.items():
+    others = {j: t for j, t in exact_times.items() if j not in keys}
+    if others:
+        union = np.unique(np.concatenate(list(others.values())))
+        local = local_quaternions(skeleton, poses.at(union), list(others))
+        for j, t in others.items():
             idx = np.searchsorted(union, t)
-            exact_keys[j] = (t, local[j][0][idx], local[j][1][idx])
+            keys[j] = (t, local[j][0][idx], local[j][1][idx])
     out = []
     for joint, times, has_rotation, has_translation in plans:
-        t, r, p = exact_keys[joint.index] if joint.index in exact_keys else keys[joint.index]
+        t, r, p = keys[joint.index]
         out.append(
             JointKeys(
                 joint.index,
@@ -586,6 +613,9 @@ def hanim_fields(skeleton, joint: int, rotations=None, translations=None):
     (p = parent; Q_p = I, c_p = 0 for the root), both identity / zero at rest. The map
     multiplies R_local by constants on both sides, so a slerp stays a slerp and a
     lerp a lerp: exactness carries over from the local keys unchanged.
+
+    ``rotations`` may also be (K, 4) unit quaternions (:attr:`JointKeys.turns`); the
+    result is then quaternions too, q_p ⊗ q ⊗ q_j*.
     """
     Q, c = rest_frames(skeleton)
     parent = int(skeleton.parents[joint])
@@ -594,7 +624,11 @@ def hanim_fields(skeleton, joint: int, rotations=None, translations=None):
     identity = np.eye(3)
     r = rotations
     if r is not None and not (np.array_equal(Qp, identity) and np.array_equal(Q[joint], identity)):
-        r = np.matmul(np.matmul(Qp, r), Q[joint].T)
+        if r.shape[-1] == 4:
+            qj = rot.matrix_to_quaternion(Q[joint]) * np.array([1.0, -1.0, -1.0, -1.0])
+            r = rot.quaternion_multiply(rot.quaternion_multiply(rot.matrix_to_quaternion(Qp), r), qj)
+        else:
+            r = np.matmul(np.matmul(Qp, r), Q[joint].T)
     t = None
     if translations is not None:
         t = translations if np.array_equal(Qp, identity) else translations @ Qp.T
@@ -606,9 +640,13 @@ def hanim_fields(skeleton, joint: int, rotations=None, translations=None):
 
 
 def axis_angle(matrices: np.ndarray) -> np.ndarray:
-    """(K, 3, 3) rotations -> (K, 4) VRML SFRotation values (x y z angle), angle in
-    [0, π]; the identity (and anything within 1e-12 rad of it) is 0 0 1 0."""
-    m = np.asarray(matrices, dtype=float).reshape(-1, 3, 3)
+    """(K, 3, 3) rotations — or (K, 4) unit quaternions (w, x, y, z) — -> (K, 4) VRML
+    SFRotation values (x y z angle), angle in [0, π]; the identity (and anything
+    within 1e-12 rad of it) is 0 0 1 0."""
+    values = np.asarray(matrices, dtype=float)
+    if values.shape[-1] == 4:
+        return _axis_angle_of_quaternions(values.reshape(-1, 4))
+    m = values.reshape(-1, 3, 3)
     # The trace formula is well conditioned except near half turns (w -> 0); those
     # rows take the IR's branch-free Shepperd conversion.
     trace = m[:, 0, 0] + m[:, 1, 1] + m[:, 2, 2]
@@ -631,6 +669,20 @@ def axis_angle(matrices: np.ndarray) -> np.ndarray:
     out[:, :3] = v / np.where(small, 1.0, s)[:, None]
     out[small, :3] = (0.0, 0.0, 1.0)
     out[:, 3] = np.where(small, 0.0, angle)
+    return out
+
+
+def _axis_angle_of_quaternions(q: np.ndarray) -> np.ndarray:
+    """:func:`axis_angle` of (K, 4) unit quaternions: the sign that makes w ≥ 0, then
+    axis v/|v| and angle 2·atan2(|v|, w), the matrix branch's own formulas."""
+    w = np.abs(q[:, 0])
+    v = q[:, 1:] * np.where(q[:, 0] < 0.0, -1.0, 1.0)[:, None]
+    s = np.sqrt(np.einsum("ij,ij->i", v, v))
+    small = s < 1e-12
+    out = np.empty((len(q), 4))
+    out[:, :3] = v / np.where(small, 1.0, s)[:, None]
+    out[small, :3] = (0.0, 0.0, 1.0)
+    out[:, 3] = np.where(small, 0.0, 2.0 * np.arctan2(s, w))
     return out
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from vhdsl.ir.rotations import axis_angle_matrix
+from vhdsl.ir.rotations import axis_angle_matrix, half_angle_sincos, matrix_to_quaternion
 
 
 def local_transforms(skeleton, q: np.ndarray, joints) -> dict[int, tuple[np.ndarray, np.ndarray]]:
@@ -87,4 +87,79 @@ def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-__all__ = ["local_transforms"]
+def local_quaternions(skeleton, q: np.ndarray, joints) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+    """{joint: (rotations as unit quaternions (N, 4) (w, x, y, z), translations (N, 3))}
+    relative to the parent, for poses ``q`` (N, D): :func:`local_transforms` without
+    a 3 × 3 matrix per frame.
+
+    The same product in written order, on quaternions: the rest rotation's quaternion
+    times (cos q/2, sin q/2 · axis) per rotation DOF — about a coordinate axis that
+    product touches four numbers per frame (a dozen multiply-adds, against the 18 of a
+    column turn plus a matrix-to-quaternion conversion at the end); a translation
+    after a rotation moves along the axis turned by the rotation so far. The sign of a
+    quaternion is whatever the product gives (q and −q are one rotation). A back end
+    that wants axis–angle text or a slerp check needs nothing else; a test holds it to
+    :func:`local_transforms`.
+    """
+    q = np.asarray(q, dtype=float)
+    if q.ndim == 1:
+        q = q[None, :]
+    n = q.shape[0]
+    out = {}
+    for j in joints:
+        joint = skeleton.joints[j]
+        rest = np.asarray(skeleton.rest_rotations[j])
+        start = np.array([1.0, 0.0, 0.0, 0.0]) if np.array_equal(rest, np.eye(3)) else matrix_to_quaternion(rest)
+        w = x = y = z = None  # None: still the rest rotation (constants)
+        t = np.asarray(skeleton.offsets[j], dtype=float)
+        for d in joint.dofs:
+            angle = q[:, d]
+            if not angle.any():
+                continue  # a DOF at 0 in every frame is the identity
+            axis = np.asarray(skeleton.dof_axis[d], dtype=float)
+            if skeleton.dof_kind[d] == "rotation":
+                if w is None:
+                    w, x, y, z = (np.full(n, c) for c in start)
+                s, c = half_angle_sincos(0.5 * angle)
+                k = _coordinate_axis(axis)
+                if k is not None:
+                    # (w, v) ⊗ (c, s·e_k): w' = c·w − s·v_k, v' = c·v + s·w·e_k + s·(v × e_k)
+                    s = s * np.sign(axis[k])
+                    if k == 0:
+                        w, x, y, z = c * w - s * x, c * x + s * w, c * y + s * z, c * z - s * y
+                    elif k == 1:
+                        w, x, y, z = c * w - s * y, c * x - s * z, c * y + s * w, c * z + s * x
+                    else:
+                        w, x, y, z = c * w - s * z, c * x + s * y, c * y - s * x, c * z + s * w
+                else:
+                    bx, by, bz = s * axis[0], s * axis[1], s * axis[2]
+                    w, x, y, z = (
+                        w * c - x * bx - y * by - z * bz,
+                        w * bx + x * c + y * bz - z * by,
+                        w * by - x * bz + y * c + z * bx,
+                        w * bz + x * by - y * bx + z * c,
+                    )
+            else:
+                if w is None:
+                    direction = axis if start[0] == 1.0 else _turn(start[0], start[1], start[2], start[3], axis)
+                else:
+                    direction = _turn(w, x, y, z, axis)
+                t = t + np.asarray(direction) * angle[:, None]
+        quats = np.empty((n, 4))
+        if w is None:
+            quats[:] = start
+        else:
+            quats[:, 0], quats[:, 1], quats[:, 2], quats[:, 3] = w, x, y, z
+        out[j] = (quats, np.broadcast_to(t, (n, 3)))
+    return out
+
+
+def _turn(w, x, y, z, v: np.ndarray) -> np.ndarray:
+    """The vector ``v`` (3,) turned by the unit quaternion(s) (w, x, y, z): (3,) or
+    (N, 3). v' = v + 2w (u × v) + 2 u × (u × v), u = (x, y, z)."""
+    u = np.stack(np.broadcast_arrays(x, y, z), axis=-1)
+    uv = np.cross(u, v)
+    return v + 2.0 * (np.asarray(w)[..., None] * uv + np.cross(u, uv))
+
+
+__all__ = ["local_quaternions", "local_transforms"]

@@ -11,13 +11,15 @@ no trailing zeros, no trailing point, and never ``-0`` (a value that rounds to z
 prints as ``0``). ``1.5670000000000002`` with 6 decimals prints ``1.567``, ``-1e-9``
 prints ``0``. The result is exactly what ``f"{round(v, d):.{d}f}"`` would give
 after stripping, but computed without a Python loop: the rounded values become
-int64, their digits come four at a time from a 10,000-entry lookup table, and a
-boolean mask over a (values × columns) byte matrix drops the leading zeros, the
-trailing zeros and the unused separator bytes in one selection (each value's text is
-one contiguous run of its row, so the mask is two comparisons). On the 2-core
-machine this project targets it writes about 90 MB/s, against about 30 MB/s for the
-fastest pure-Python formatting measured (``"%f" % tuple``), 12 MB/s for
-``" ".join(map("%.6g".__mod__, ...))``.
+int64, their digits come up to four at a time from lookup tables into fixed columns
+of one row per value (sign, integer digits, point, fraction digits, separator), and
+a boolean selection drops the unused bytes — leading and trailing zeros, a positive
+value's sign, an integer's point, spare separator bytes — using a precomputed keep
+row per (sign, integer digits, fraction digits, separator) combination. On the
+2-core machine this project targets it writes about 110 MB/s of angles (6 decimals,
+SFRotation lists) and 200 MB/s of key fractions, against about 40 MB/s for the
+fastest pure-Python formatting measured (``"%f " * n % tuple``), 12 MB/s for
+``" ".join(map("%.6g".__mod__, ...))`` (benchmarks/mocap.py measures it side by side).
 
 **Precision** (what the backends pass; see docs/backends.md):
 
@@ -55,28 +57,6 @@ def length_decimals(height: float) -> int:
     return int(min(MAX_DECIMALS, 6 + max(0, math.ceil(-math.log10(height)))))
 
 
-@lru_cache(maxsize=None)
-def _fraction_lengths(digits: int) -> np.ndarray:
-    """For x in [0, 10^digits): how many places x needs as a ``digits``-place
-    fraction once trailing zeros go (0 -> 0, 5 -> digits, 50 -> digits - 1)."""
-    x = np.arange(10**digits, dtype=np.int64)
-    zeros = np.zeros(len(x), dtype=np.int8)
-    for k in range(1, digits + 1):
-        zeros += (x % _P10[k]) == 0
-    out = (digits - zeros).astype(np.int8)
-    out[0] = 0
-    out.setflags(write=False)
-    return out
-
-
-def _fraction_length(fraction: np.ndarray, decimals: int) -> np.ndarray:
-    if decimals <= 6:
-        return np.take(_fraction_lengths(decimals), fraction)
-    low = fraction % _P10[6]
-    high = fraction // _P10[6]
-    return np.where(low != 0, (decimals - 6) + np.take(_fraction_lengths(6), low), np.take(_fraction_lengths(decimals - 6), high))
-
-
 def _check(v: np.ndarray) -> None:
     if not np.isfinite(v).all():
         bad = v[~np.isfinite(v)][0]
@@ -96,12 +76,12 @@ def fixed(values, decimals: int, *, group: int = 1, sep: str = " ", group_sep: s
     if v.size == 0:
         return ""
     _check(v)
-    seps = [s.encode("ascii") for s in (sep, group_sep, line_sep)]
+    seps = tuple(s.encode("ascii") for s in (sep, group_sep, line_sep))
     group = max(1, int(group))
     period = group * line_groups if line_groups > 0 else group
     chunk = max(period, CHUNK - CHUNK % period)
-    parts = [_fixed_chunk(v[i : i + chunk], decimals, seps, group, line_groups, i) for i in range(0, v.size, chunk)]
-    text = b"".join(parts)
+    # Every chunk starts on a period boundary, so all share one separator pattern.
+    text = b"".join([_fixed_chunk(v[i : i + chunk], decimals, seps, group, line_groups) for i in range(0, v.size, chunk)])
     # The last value's separator is always written by its chunk; drop it here.
     last = _separator_index(v.size - 1, group, line_groups)
     return text[: len(text) - len(seps[last])].decode("ascii")
@@ -117,67 +97,128 @@ def _separator_index(i, group: int, line_groups: int):
     return out if out.ndim else int(out)
 
 
-def _fixed_chunk(v: np.ndarray, decimals: int, seps: list[bytes], group: int, line_groups: int, start: int) -> bytes:
-    n_values = v.size
+# Digit groups of 1..4 digits, as fixed-width byte strings: _DIGITS[k][x] is x in k digits.
+_DIGITS = {k: np.array([f"{i:0{k}d}".encode("ascii") for i in range(10**k)], dtype=f"S{k}") for k in (1, 2, 3)}
+_DIGITS[4] = _LUT4.view("S4")
+#: Trailing zeros of x in [1, 10^4) (x = 0: 4, unused).
+_TRAILING = np.array([4] + [len(str(i)) - len(str(i).rstrip("0")) for i in range(1, 10000)], dtype=np.int64)
+
+
+def _groups(digits: int) -> list[int]:
+    """Widths of the digit groups of a ``digits``-digit number, left to right: 4s, the
+    remainder first (7 -> [3, 4])."""
+    head = digits % 4
+    return ([head] if head else []) + [4] * (digits // 4)
+
+
+@lru_cache(maxsize=128)
+def _layout(int_digits: int, decimals: int, seps: tuple[bytes, bytes, bytes], group: int, line_groups: int):
+    """One row per value — ``-``, ``int_digits`` integer digits (right-aligned), ``.``,
+    ``decimals`` fraction digits, the separator — as a structured dtype with a field
+    per digit group, and the table of which bytes of a row to keep: row
+    ((negative · (int_digits + 1) + integer digits used) · (decimals + 1) + fraction
+    digits used) · 3 + separator kind."""
+    sep_width = max(len(s) for s in seps)
+    names, formats, offsets = ["sign"], ["S1"], [0]
+    at = 1
+    for n, k in enumerate(_groups(int_digits)):
+        names.append(f"i{n}"), formats.append(f"S{k}"), offsets.append(at)
+        at += k
+    point = at
+    names.append("point"), formats.append("S1"), offsets.append(point)
+    at += 1
+    frac0 = at
+    for n, k in enumerate(_groups(decimals)):
+        names.append(f"f{n}"), formats.append(f"S{k}"), offsets.append(at)
+        at += k
+    sep0 = at
+    names.append("sep"), formats.append(f"S{sep_width}"), offsets.append(sep0)
+    width = sep0 + sep_width
+    dtype = np.dtype({"names": names, "formats": formats, "offsets": offsets, "itemsize": width})
+    c = np.arange(width)
+    neg = np.arange(2)[:, None, None, None, None]
+    n_int = np.arange(int_digits + 1)[None, :, None, None, None]
+    n_frac = np.arange(decimals + 1)[None, None, :, None, None]
+    which = np.arange(3)[None, None, None, :, None]
+    lengths = np.array([len(s) for s in seps])
+    keep = (c == 0) & (neg == 1)
+    keep = keep | ((c >= point - n_int) & (c < point))
+    keep = keep | ((c == point) & (n_frac > 0)) | ((c >= frac0) & (c < frac0 + n_frac))
+    keep = keep | ((c >= sep0) & (c < sep0 + lengths[which]))
+    keep = np.ascontiguousarray(np.broadcast_to(keep, (2, int_digits + 1, decimals + 1, 3, width)).reshape(-1, width))
+    period = group * line_groups if line_groups > 0 else group
+    pattern = np.asarray(_separator_index(np.arange(period), group, line_groups), dtype=np.int64)
+    padded = [s.ljust(sep_width, b" ") for s in seps]
+    return dtype, keep.view(f"V{width}").ravel(), pattern, np.array([padded[k] for k in pattern.tolist()], dtype=f"S{sep_width}")
+
+
+def _fixed_chunk(v: np.ndarray, decimals: int, seps: tuple[bytes, bytes, bytes], group: int, line_groups: int) -> bytes:
+    """The text of ``v`` (whose first value starts a separator period), each value
+    followed by its separator.
+
+    Every value gets a row of fixed width (:func:`_layout`), filled one column group
+    at a time from digit tables — the sign, the integer digits, the point, the
+    fraction digits and the separator always at the same places — and a row of the
+    keep table chosen by four small numbers (negative?, integer digits, fraction
+    digits after the trailing zeros, which separator); one boolean selection over
+    the whole chunk then drops the unused bytes (leading and trailing zeros, the sign
+    of a positive value, the point of an integer, the spare separator bytes).
+    """
+    n = v.size
     scaled = np.rint(v * float(10**decimals))
     if np.abs(scaled).max() >= 9.0e15:  # beyond exact int64 digit extraction: rare, slow path
-        return _fixed_slow(v, decimals, seps, group, line_groups, start)
-    n = scaled.astype(np.int64)
-    a = np.abs(n)
-    total = max(decimals + 1, len(str(int(a.max()))))
-    n_chunks = -(-total // 4)
-    width_digits = 4 * n_chunks
-    digits = np.empty((n_values, n_chunks), dtype=np.uint32)
-    rest = a
-    for c in range(n_chunks - 1, 0, -1):
-        q = rest // 10000
-        digits[:, c] = np.take(_LUT4, rest - q * 10000)
-        rest = q
-    digits[:, 0] = np.take(_LUT4, rest)
-    digit_bytes = digits.view(np.uint8).reshape(n_values, width_digits)
-
-    # Row layout: [spare for "-"] [integer digits, right-aligned] [.] [fraction digits]
-    # [room for the separator]. Each value's text is one contiguous run of its row:
-    # the sign goes just before its first digit and the separator right after its last.
-    int_cols = width_digits - decimals
-    point = 1 + int_cols
-    sep_width = max(len(s) for s in seps)
-    width = point + 1 + decimals + sep_width
-    matrix = np.empty((n_values, width), dtype=np.uint8)
-    matrix[:, 1:point] = digit_bytes[:, :int_cols]
-    matrix[:, point] = ord(".")
-    matrix[:, point + 1 : point + 1 + decimals] = digit_bytes[:, int_cols:]
-    integer = a // _P10[decimals]
-    n_int = np.searchsorted(_P10[1 : int_cols + 1], integer, side="right") + 1
-    first = point - n_int  # column of the first integer digit
-    rows = np.arange(n_values) * width
-    flat = matrix.reshape(-1)
-    negative = n < 0
-    flat[rows[negative] + first[negative] - 1] = ord("-")
-    begin = first - negative
+        return _fixed_slow(v, decimals, list(seps), group, line_groups, 0)
+    s = scaled.astype(np.int64)
+    a = np.abs(s)
+    integer = a // _P10[decimals] if decimals else a
+    frac = a - integer * _P10[decimals] if decimals else None
+    int_digits = len(str(int(integer.max())))
+    dtype, keep_rows, pattern, sep_rows = _layout(int_digits, decimals, seps, group, line_groups)
+    period = len(pattern)
+    rows = -(-n // period) * period
+    record = np.empty(rows, dtype=dtype)
+    record["sign"] = b"-"
+    record["point"] = b"."
+    record["sep"].reshape(-1, period)[:] = sep_rows
+    filled = record[:n]
+    widths = _groups(int_digits)
+    rest = integer
+    for g in range(len(widths) - 1, -1, -1):
+        if g:
+            q = rest // 10000
+            filled[f"i{g}"] = np.take(_DIGITS[4], rest - q * 10000)
+            rest = q
+        else:
+            filled["i0"] = np.take(_DIGITS[widths[0]], rest)
+    # integer digits used: 1 for 0..9, 2 for 10..99, ...
+    n_int = np.ones(n, dtype=np.int64)
+    for k in range(1, int_digits):
+        n_int += integer >= _P10[k]
+    key = (s < 0) * (int_digits + 1) + n_int
+    key *= decimals + 1
     if decimals:
-        n_frac = _fraction_length(a - integer * _P10[decimals], decimals).astype(np.int64)
-        end = point + np.where(n_frac > 0, n_frac + 1, 0)
+        # fraction digits used: up to the last non-zero group, less its trailing zeros
+        widths = _groups(decimals)
+        n_frac = np.zeros(n, dtype=np.int64)
+        rest, end = frac, decimals
+        for g in range(len(widths) - 1, -1, -1):
+            if g:
+                q = rest // 10000
+                part = rest - q * 10000
+                rest = q
+            else:
+                part = rest
+            filled[f"f{g}"] = np.take(_DIGITS[widths[g]], part)
+            n_frac = np.where((n_frac == 0) & (part != 0), end - np.take(_TRAILING, part), n_frac)
+            end -= widths[g]
+        key += n_frac
+    key *= 3
+    if n == rows:
+        key.reshape(-1, period)[:] += pattern
     else:
-        end = np.full(n_values, point, dtype=np.int64)
-    which = np.resize(_separator_pattern(group, line_groups, start), n_values)
-    lengths = np.array([len(s) for s in seps], dtype=np.int64)
-    table = np.zeros((3, sep_width), dtype=np.uint8)
-    for k, s in enumerate(seps):
-        table[k, : len(s)] = np.frombuffer(s, dtype=np.uint8)
-    for k in range(sep_width):
-        flat[rows + end + k] = table[which, k]
-    stop = end + lengths[which]
-    cols = np.arange(width)
-    keep = (cols >= begin[:, None]) & (cols < stop[:, None])
-    return matrix[keep].tobytes()
-
-
-def _separator_pattern(group: int, line_groups: int, start: int) -> np.ndarray:
-    """:func:`_separator_index` over one period, rotated to begin at value ``start``."""
-    period = group * line_groups if line_groups > 0 else group
-    pattern = _separator_index(np.arange(period), group, line_groups)
-    return np.roll(pattern, -(start % period))
+        key += np.resize(pattern, n)
+    keep = np.take(keep_rows, key).view(np.bool_)
+    return filled.view(np.uint8)[keep].tobytes()
 
 
 def _fixed_slow(v, decimals, seps, group, line_groups, start) -> bytes:

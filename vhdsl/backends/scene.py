@@ -94,9 +94,13 @@ class Locator:
 
     def __init__(self, sources=None):
         self._sources = dict(sources or {})
-        self._lines: dict[str, list[int]] = {}
+        self._lines: dict[str, np.ndarray | None] = {}
 
-    def _line_starts(self, path: str) -> list[int] | None:
+    def _line_starts(self, path: str) -> np.ndarray | None:
+        """Byte offsets of the line starts of ``path`` (LF, CRLF and a CR alone end a
+        line, as :attr:`vhdsl.source.SourceFile.line_starts` says), found with numpy:
+        a 20 MB capture has 72,000 lines, and a regex match object per line cost a
+        tenth of its whole X3D output."""
         if path not in self._lines:
             data = None
             source = self._sources.get(path)
@@ -111,9 +115,12 @@ class Locator:
             if data is None:
                 self._lines[path] = None
             else:
-                from vhdsl.source import SourceFile
-
-                self._lines[path] = SourceFile(path, "", data).line_starts
+                b = np.frombuffer(data, dtype=np.uint8)
+                cr = np.flatnonzero(b == 13)
+                lone = cr[(cr + 1 >= len(b)) | (b[np.minimum(cr + 1, len(b) - 1)] != 10)]
+                ends = np.concatenate([np.flatnonzero(b == 10), lone])
+                ends.sort()
+                self._lines[path] = np.concatenate([[0], ends + 1])
         return self._lines[path]
 
     def where(self, span) -> str:
@@ -121,11 +128,9 @@ class Locator:
             return ""
         starts = self._line_starts(span.path)
         shown = display_path(span.path)
-        if not starts:
+        if starts is None or not len(starts):
             return shown
-        import bisect
-
-        return f"{shown}:{bisect.bisect_right(starts, span.start)}"
+        return f"{shown}:{int(np.searchsorted(starts, span.start, side='right'))}"
 
 
 @dataclass(frozen=True)
@@ -339,12 +344,17 @@ def motion_contexts(keys_list, fmt: Format, where: Locator, *, fields=None, targ
     out = []
     for n, k in enumerate(keys_list):
         interpolators = []
+        key_texts: dict[int, tuple[np.ndarray, str]] = {}
         for jk in k.joints:
-            rotations, translations = jk.rotations, jk.translations
+            rotations, translations = jk.turns, jk.translations  # matrices or quaternions: axis-angle either way
             if fields is not None:
                 rotations, translations = fields(jk.joint, rotations, translations)
-            frac = jk.times / k.duration if k.duration > 0 else jk.times * 0.0
-            text = key_text(frac)
+            # Joints keyed at the same times (every joint of a frame table) share one text.
+            cached = key_texts.get(id(jk.times))
+            if cached is None or not np.array_equal(cached[0], jk.times):
+                frac = jk.times / k.duration if k.duration > 0 else jk.times * 0.0
+                cached = key_texts[id(jk.times)] = (jk.times, key_text(frac))
+            text = cached[1]
             note = key_note(jk)
             if rotations is not None:
                 interpolators.append(

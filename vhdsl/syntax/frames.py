@@ -1,14 +1,17 @@
 """Reading the dense frame table ``{| ... |}`` with numpy.
 
 The table reaches the parser as one token; this module turns its text into a
-(rows, columns) float64 array in one numpy call. Only when that fails does it walk the
-rows in Python, to point the diagnostic at the first bad row or number.
+(rows, columns) float64 array in one numpy call (``np.fromstring(text, sep=" ")``,
+numpy's C parser: the table's text is never split into a Python string per value)
+and checks the rows' lengths with one pass over its bytes (:func:`values_per_line`).
+Only when either fails does it walk the rows in Python, to point the diagnostic at
+the first bad row or number.
 """
 
 from __future__ import annotations
 
-import io
 import re
+import warnings
 
 import numpy as np
 
@@ -33,19 +36,34 @@ def read_frame_table(source: SourceFile, start_char: int, token: str) -> tuple[n
     body = token[2:-2]
     if not (body.isascii() and _TABLE_TEXT.fullmatch(body)):
         return np.empty((0, 0)), _locate_bad_number(source, start_char + 2, body)
-    try:
-        flat = np.array(body.split(), dtype=np.float64)
-    except ValueError:
-        return np.empty((0, 0)), _locate_bad_number(source, start_char + 2, body)
-    if flat.size == 0:
-        return np.empty((0, 0)), None
     counts = _values_per_line(body)
+    if counts.size == 0:
+        return np.empty((0, 0)), None
+    flat = _parse_numbers(body)
+    if flat is None or flat.size != counts.sum():
+        return np.empty((0, 0)), _locate_bad_number(source, start_char + 2, body)
     columns = int(counts[0])
-    if not (counts == columns).all() or counts.sum() != flat.size:
+    if not (counts == columns).all():
         return np.empty((0, 0)), _locate_ragged_row(source, start_char + 2, body)
     if not np.isfinite(flat).all():
         return np.empty((0, 0)), _locate_bad_number(source, start_char + 2, body, finite=True)
     return flat.reshape(len(counts), columns), None
+
+
+def _parse_numbers(body: str) -> np.ndarray | None:
+    """Every number of ``body`` (white-space separated, already known to hold only
+    the table's characters and at least one value), or None when one of them is not a
+    number. numpy's text parser reads a number as C's strtod does — within the
+    table's characters exactly the language's numbers — and insists on white space
+    after each, so ``1.2.3``, ``1e``, ``+``, ``.``, ``--1`` or ``1-2`` stop it: it
+    warns that the text could not be read to its end (a DeprecationWarning today, an
+    error in later numpy), and either is None here."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            return np.fromstring(body, dtype=np.float64, sep=" ")
+        except (ValueError, DeprecationWarning):
+            return None
 
 
 def _values_per_line(body: str) -> np.ndarray:
@@ -67,8 +85,9 @@ def values_per_line(data: bytes) -> tuple[np.ndarray, np.ndarray]:
     starts[1:] &= space[:-1]
     # A row ends at LF, CRLF or a CR alone (a CR followed by LF is one break).
     breaks = buffer == 10
-    breaks[:-1] |= (buffer[:-1] == 13) & (buffer[1:] != 10)
-    breaks[-1:] |= buffer[-1:] == 13
+    if b"\r" in data:
+        breaks[:-1] |= (buffer[:-1] == 13) & (buffer[1:] != 10)
+        breaks[-1:] |= buffer[-1:] == 13
     newlines = np.flatnonzero(breaks)
     line_of_value = np.searchsorted(newlines, np.flatnonzero(starts))
     counts = np.bincount(line_of_value, minlength=len(newlines) + 1)
