@@ -74,9 +74,10 @@ def _values_per_line(body: str) -> np.ndarray:
 def values_per_line(data: bytes) -> tuple[np.ndarray, np.ndarray]:
     """(values on each non-blank line, byte offset where that line starts), with numpy
     over the bytes and no Python loop per row: a value starts where a non-space follows
-    a space, and each value start is assigned to its line by a binary search among the
-    line ends. Memory: a few bytes per byte for the masks, and one int64 per *value*
-    and per *line* — not per byte, as a cumulative sum over the text would need."""
+    a space, and the starts are summed line by line between the line breaks
+    (``np.add.reduceat``). Memory: a few bytes per byte for the masks and one int64
+    per *line* — not per byte, as a cumulative sum over the text would need, nor per
+    value."""
     buffer = np.frombuffer(data, dtype=np.uint8)
     if buffer.size == 0:
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
@@ -88,12 +89,12 @@ def values_per_line(data: bytes) -> tuple[np.ndarray, np.ndarray]:
     if b"\r" in data:
         breaks[:-1] |= (buffer[:-1] == 13) & (buffer[1:] != 10)
         breaks[-1:] |= buffer[-1:] == 13
-    newlines = np.flatnonzero(breaks)
-    line_of_value = np.searchsorted(newlines, np.flatnonzero(starts))
-    counts = np.bincount(line_of_value, minlength=len(newlines) + 1)
+    line_starts = np.concatenate(([0], np.flatnonzero(breaks) + 1))
+    line_starts = line_starts[line_starts < buffer.size]  # nothing after a final break
+    # Each line's slice [start, next start) holds at least its own first byte.
+    counts = np.add.reduceat(starts.view(np.uint8), line_starts, dtype=np.int64)
     nonblank = np.flatnonzero(counts)
-    line_starts = np.concatenate(([0], newlines + 1))[nonblank]
-    return counts[nonblank], line_starts
+    return counts[nonblank], line_starts[nonblank]
 
 
 def _line_span(source: SourceFile, char: int, length: int) -> Span:
