@@ -154,8 +154,15 @@ def _order(d: Diagnostic, path: str):
 
 
 def _lint_one(job):
+    """One file in a worker. Only the sources that the diagnostics point into travel
+    back: a clean file sends none, where sending every source it read (the file and
+    each module it uses, text and bytes) made the pickling cost more than the linting
+    it saved."""
     path, config = job
-    return lint_file(path, config)
+    diagnostics, sources = lint_file(path, config)
+    needed = {d.span.path for d in diagnostics if d.span is not None}
+    needed.update(label.span.path for d in diagnostics for label in d.labels)
+    return diagnostics, {p: s for p, s in sources.items() if p in needed}
 
 
 def lint_paths(paths: list[str], config: Config | ConfigFinder, jobs: int = 1, progress=None, stdin: tuple[str, str] | None = None) -> LintResult:

@@ -22,7 +22,11 @@ from vhdsl.source import Span
 class Node(BaseModel):
     """Base of every AST node. ``span``: the source range; ignored by ``==``."""
 
-    model_config = ConfigDict(arbitrary_types_allowed=True, frozen=False, extra="forbid")
+    # defer_build: the parser builds nodes without validation (parser._make), so a
+    # class's validator is only needed where a node is made by its constructor (the
+    # importers, tests): pydantic builds it there, on first use, instead of for every
+    # class at import — which was most of the cost of importing the AST (~0.1 s).
+    model_config = ConfigDict(arbitrary_types_allowed=True, frozen=False, extra="forbid", defer_build=True)
 
     span: Span = Field(repr=False)
 
@@ -488,9 +492,6 @@ class RetargetExpr(Node):
 
 
 MotionExpr = Union[MotionRef, SequenceExpr, MirrorExpr, ReverseExpr, SpeedExpr, TrimExpr, OffsetExpr, RepeatExpr, BlendExpr, LayerExpr, MaskExpr, RetargetExpr]
-for _node in (SequenceExpr, MirrorExpr, ReverseExpr, SpeedExpr, TrimExpr, OffsetExpr, RepeatExpr, BlendItem, LayerExpr, MaskPart, MaskExpr, RetargetExpr):
-    _node.model_rebuild()
-del _node
 
 
 class FromDecl(Node):
@@ -606,8 +607,5 @@ class Module(Node):
     path: str
     items: list[Union[UseDecl, SkeletonDecl, MotionDecl]]
 
-
-for _cls in list(globals().values()):
-    if isinstance(_cls, type) and issubclass(_cls, Node) and _cls is not Node:
-        _cls.model_rebuild()
-del _cls
+# No model_rebuild() here: with defer_build, each class resolves its forward references
+# (MotionExpr, Expr, ...) when it is first validated, from this module's namespace.
