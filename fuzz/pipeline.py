@@ -1,16 +1,19 @@
 """A coverage-guided fuzz target for the whole vhc pipeline (atheris / libFuzzer).
 
 One input is the bytes of a .vh file. It goes through what the commands do:
-decoding (VH005 for non-UTF-8), parsing, ``vhc fmt`` (whose result must keep the
+decoding (VH005 for non-UTF-8, after which the rest runs on the text as decoded, with
+U+FFFD for the bad bytes), parsing (once), ``vhc fmt`` (whose result must keep the
 meaning, :func:`vhdsl.format.check_equivalent`), the semantic check, every renderer
 (the JSON and SARIF ones must be strict JSON: no NaN or Infinity), and — when the
-file checks — the IR (forward kinematics at a few times), the lint rules and the three
-back ends. A finding is any exception that escapes, a rule that crashes (VH902), an
-unformattable result, a non-strict JSON output, or a diagnostic span outside its file.
+file checks — the lint rules, the IR (forward kinematics at a few times) and one of
+the three scene back ends (each model once). A finding is any exception that escapes,
+a rule that crashes (VH902), an unformattable result, a non-strict JSON output, or a
+diagnostic span outside its file. Every vhdsl module but the language server is
+imported under atheris' instrumentation, so coverage of all of them steers libFuzzer.
 
 Run it (see docs/cli.md, "Fuzzing"):
 
-    python fuzz/pipeline.py fuzz/corpus -max_len=4096 -timeout=5 -runs=100000
+    python fuzz/pipeline.py fuzz/corpus -max_len=4096 -timeout=30 -runs=100000
 
 ``fuzz/corpus`` holds the seed corpus (cut from the examples and the stdlib, see
 ``fuzz/seeds.py``) and what earlier campaigns kept; libFuzzer adds new inputs there.
@@ -18,6 +21,7 @@ Run it (see docs/cli.md, "Fuzzing"):
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import sys
@@ -27,9 +31,27 @@ from pathlib import Path
 
 import atheris
 
+def _all_modules() -> list[str]:
+    """Every vhdsl module the pipeline can reach: all of them are imported (so
+    instrumented) here, because most are imported lazily inside functions, and a module
+    first imported outside this block would give libFuzzer no coverage to steer by.
+    The language server and `python -m vhdsl` (which runs the CLI) are left out."""
+    import pkgutil
+
+    import vhdsl
+
+    return sorted(
+        m.name for m in pkgutil.walk_packages(vhdsl.__path__, "vhdsl.") if not m.name.startswith("vhdsl.lsp") and not m.name.endswith("__main__")
+    )
+
+
 with atheris.instrument_imports(include=["vhdsl"]):
+    import importlib
+
     import numpy as np
 
+    for _module in _all_modules():
+        importlib.import_module(_module)
     from vhdsl.backends.targets import SelectionError, emit_model
     from vhdsl.diagnostics import CompileError
     from vhdsl.diagnostics.render import RENDERERS
@@ -37,8 +59,9 @@ with atheris.instrument_imports(include=["vhdsl"]):
     from vhdsl.ir.model import Model
     from vhdsl.rules.base import Context, all_rules
     from vhdsl.rules.config import Config
-    from vhdsl.semantic.loader import Loader, _finish
+    from vhdsl.semantic.loader import Loader, _finish, decode_source
     from vhdsl.source import SourceFile
+    from vhdsl.syntax.parser import parse_source
 
 # The commands run with numpy's floating-point warnings off (vhdsl.cli.main does the
 # same); a non-finite number that reaches an output is caught by the strict JSON check.
@@ -57,6 +80,9 @@ _STDLIB.loaded = {p: m for p, m in _STDLIB.loaded.items() if "seed_" not in p.na
 _CONFIG = Config()
 #: An input that takes longer than this (wall clock, seconds) is recorded as slow.
 SLOW = 1.0
+#: The models already emitted (see run_pipeline), by the digest of their formatted text.
+_EMITTED: set[bytes] = set()
+_EMITTED_MAX = 500_000
 _FINDINGS = Path(os.environ["VHFUZZ_FINDINGS"]) if os.environ.get("VHFUZZ_FINDINGS") else None
 
 
@@ -88,7 +114,6 @@ def test_one(data: bytes) -> None:
     campaign goes on."""
     if not _FINDINGS:
         return run_pipeline(data)
-    import hashlib
     import time
 
     started = time.perf_counter()
@@ -112,20 +137,24 @@ def test_one(data: bytes) -> None:
 
 def run_pipeline(data: bytes) -> None:
     """Everything the commands do with one file's bytes (see the module docstring)."""
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError:
-        return  # VH005, tested in tests/; the rest of the pipeline needs text
-    source = SourceFile(str(_PATH), text, data)
-    formatted, problems = format_source(source)
+    source, problem = decode_source(data, str(_PATH))
+    if problem is not None:
+        # What `vhc check` prints for a non-UTF-8 file (VH005, the line shown with
+        # U+FFFD); then the rest of the pipeline runs on the text as decoded, so that a
+        # mutation that breaks one byte still tests everything after decoding.
+        _check_diagnostics([problem], {source.path: source})
+        data = source.text.encode("utf-8")
+        source = SourceFile(str(_PATH), source.text, data)
+    parsed = parse_source(source)  # once, for fmt, its meaning check and the loader
+    formatted, problems = format_source(source, parsed)
     if formatted is not None:
-        why = check_equivalent(source, formatted)
+        why = check_equivalent(source, formatted, before=parsed[0])
         if why is not None:
             raise AssertionError(f"vhc fmt changed the meaning: {why}")
     loader = Loader()
     loader.loaded.update(_STDLIB.loaded)
     loader.sources.update(_STDLIB.sources)
-    loaded = loader._load_source(_PATH, source)
+    loaded = loader._load_source(_PATH, source, parsed)
     loader.sources[str(_PATH)] = source
     program, diagnostics, sources = _finish(loader, loaded, str(_PATH))
     _check_diagnostics(diagnostics, sources)
@@ -140,9 +169,18 @@ def run_pipeline(data: bytes) -> None:
     for name in model.motion_names[:2]:
         motion = model.motion(name)
         motion.sample(np.array([0.0, motion.duration / 3, motion.duration]))
-    # One back end per input, picked by its bytes: all three are reached across the
-    # corpus, and an input costs one emit (a whole humanoid takes a while).
-    target = ("vrml97", "x3d", "x3dv")[sum(data[:64]) % 3]
+    # One back end per model, picked by its formatted text: all three are reached
+    # across the corpus, and a model is emitted once. The formatted text is the AST
+    # (what the IR is built from) and its comments; two inputs with the same one differ
+    # only in layout, which reaches an emitted file only as the line numbers in its
+    # comments — so most mutants (a space, a comment) cost no second emit.
+    key = hashlib.sha1((formatted or source.text).encode("utf-8")).digest()
+    if key in _EMITTED:
+        return
+    if len(_EMITTED) >= _EMITTED_MAX:
+        _EMITTED.clear()
+    _EMITTED.add(key)
+    target = ("vrml97", "x3d", "x3dv")[key[0] % 3]
     try:
         emit_model(model, target, fps=10)
     except (SelectionError, CompileError):

@@ -24,7 +24,7 @@ def test_fuzz_target_for_a_minute(tmp_path):
     findings = tmp_path / "findings"
     findings.mkdir()
     run = subprocess.run(
-        [sys.executable, str(ROOT / "fuzz" / "pipeline.py"), str(corpus), "-max_len=2048", "-timeout=30",
+        [sys.executable, str(ROOT / "fuzz" / "pipeline.py"), str(corpus), "-max_len=4096", "-timeout=30",
          f"-max_total_time={SECONDS}", "-print_final_stats=1", f"-artifact_prefix={findings}/"],
         capture_output=True, text=True, cwd=tmp_path, env=dict(os.environ, VHFUZZ_FINDINGS=str(findings)),
     )

@@ -76,12 +76,32 @@ FRAMES_PER_LEVEL = 40
 MAX_JOINT_DEPTH = 1000
 
 
+#: Frames the caller and a back end's own calls may use besides the tree's levels.
+SHALLOW_MARGIN = 300
+
+
+def tree_depth(parents) -> int:
+    """Joints on the longest root-to-leaf path, from a parents-first array (−1 = root)."""
+    depth: list[int] = []
+    for p in parents:
+        depth.append(1 if p < 0 else depth[p] + 1)
+    return max(depth, default=0)
+
+
 def emit_model(model, target: str, **options) -> str | bytes:
     """:func:`emit_tree` in a thread whose stack and recursion limit fit the deepest
     joint tree the check accepts (see :data:`EMIT_STACK`)."""
     import sys
     import threading
 
+    # Most trees are shallow: those are written in the caller's thread (starting a
+    # thread with a big stack costs more than emitting a small file).
+    try:
+        sk, _ = select(model, motion=options.get("motion"), all_motions=options.get("all_motions", False), skeleton=options.get("skeleton"))
+    except SelectionError:
+        sk = None  # emit_tree raises it again, with the same message
+    if sk is None or tree_depth(sk.parents) * FRAMES_PER_LEVEL + SHALLOW_MARGIN < sys.getrecursionlimit():
+        return emit_tree(model, target, **options)
     result: dict = {}
 
     def run():

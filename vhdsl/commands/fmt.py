@@ -38,6 +38,7 @@ def register(sub) -> None:
 
 def run(args) -> int:
     from vhdsl.format import check_equivalent, format_source
+    from vhdsl.syntax.parser import parse_source
 
     status = EXIT_OK
     changed = unchanged = 0
@@ -51,13 +52,14 @@ def run(args) -> int:
             print_diagnostics([problem], {source.path: source} if source else {}, "text")
             status = max(status, EXIT_FAILURE if problem.code == "VH901" else EXIT_ERRORS)
             continue
-        formatted, diagnostics = format_source(source)
+        parsed = parse_source(source)  # once: for the layout and for the meaning check
+        formatted, diagnostics = format_source(source, parsed)
         if formatted is None:
             print_diagnostics(diagnostics, {source.path: source}, "text")
             status = max(status, EXIT_ERRORS)
             continue
         if formatted != source.text:
-            why = check_equivalent(source, formatted)
+            why = check_equivalent(source, formatted, before=parsed[0])
             if why is not None:
                 sys.stderr.write(
                     f"internal error[VH902]: vhc fmt would change the meaning of `{source.path}` ({why}); "

@@ -25,12 +25,15 @@ class FormatError(Exception):
         self.diagnostics = diagnostics
 
 
-def format_source(source: SourceFile) -> tuple[str | None, list[Diagnostic]]:
-    """(formatted text, []) or (None, [the syntax error]). Never raises for bad input."""
+def format_source(source: SourceFile, parsed=None) -> tuple[str | None, list[Diagnostic]]:
+    """(formatted text, []) or (None, [the syntax error]). Never raises for bad input.
+
+    ``parsed`` is ``parse_source(source)``'s result when the caller has it already (a
+    big file is then parsed once, not once per step)."""
     from vhdsl.format.printer import format_module
     from vhdsl.syntax.parser import parse_source
 
-    module, diagnostics = parse_source(source)
+    module, diagnostics = parsed if parsed is not None else parse_source(source)
     if module is None:
         return None, diagnostics
     return format_module(source, module), []

@@ -52,6 +52,24 @@ def stdlib_modules() -> list[str]:
     return sorted(names)
 
 
+def decode_source(data: bytes, display: str) -> tuple[SourceFile, Diagnostic | None]:
+    """A file's bytes as a SourceFile, and VH005 at the first invalid byte when they
+    are not UTF-8 (the SourceFile then holds the text with U+FFFD in its place, for
+    printing the line)."""
+    try:
+        return SourceFile(display, data.decode("utf-8"), data), None
+    except UnicodeDecodeError as error:
+        source = SourceFile(display, data.decode("utf-8", errors="replace"), data)
+        problem = diagnostic(
+            "VH005",
+            "this file is not valid UTF-8",
+            Span(display, error.start, error.end),
+            label="invalid byte",
+            help="save the file as UTF-8",
+        )
+        return source, problem
+
+
 @dataclass
 class LoadedModule:
     """One loaded file: its source, AST and the checked skeletons/motions it declares."""
@@ -87,23 +105,11 @@ class Loader:
         except OSError as error:
             self.report(cannot_read(display, error, use_span))
             return None
-        try:
-            text = data.decode("utf-8")
-        except UnicodeDecodeError as error:
-            source = SourceFile(display, data.decode("utf-8", errors="replace"), data)
-            self.sources[display] = source
-            self.report(
-                diagnostic(
-                    "VH005",
-                    "this file is not valid UTF-8",
-                    Span(display, error.start, error.end),
-                    label="invalid byte",
-                    help="save the file as UTF-8",
-                )
-            )
-            return None
-        source = SourceFile(display, text, data)
+        source, problem = decode_source(data, display)
         self.sources[display] = source
+        if problem is not None:
+            self.report(problem)
+            return None
         return source
 
     def load_text(self, text: str, display: str, directory: Path | None = None) -> LoadedModule | None:
@@ -126,9 +132,13 @@ class Loader:
             return None
         return self._load_source(resolved, source)
 
-    def _load_source(self, resolved: Path, source: SourceFile) -> LoadedModule:
+    def _load_source(self, resolved: Path, source: SourceFile, parsed=None) -> LoadedModule:
+        """Check one module; ``parsed`` is ``parse_source(source)``'s result when the
+        caller has it already (``vhc fmt``-then-check callers parse once)."""
         self.loading.append(resolved)
-        if is_foreign(source.path):
+        if parsed is not None:
+            module, errors = parsed
+        elif is_foreign(source.path):
             # A foreign file (BVH, ...) is read by its importer into the same AST, with
             # spans into the file itself, so every later diagnostic points into it.
             module, errors, _ = import_source(source, self.import_options)
