@@ -2,12 +2,18 @@
 
 Shared by every stage that reports a name it does not know (syntax, semantic, rules).
 
-Bounded by design: a :class:`Suggester` indexes its candidates once by length and by
-first and last character, and compares a name with at most :data:`MAX_COMPARED` of
-them (those of about its length sharing its first or last character, nearest length
-first). So 10,000 misspelt names against 100,000 joints cost about 10,000 × 300
-comparisons, not 10⁹. A typo that changes both the first and the last character, or
-the length by more than :data:`LENGTH_SLACK`, gets no suggestion.
+Bounded by design. A pool of at most :data:`MAX_COMPARED` candidates is compared
+whole (difflib's ratio, cutoff 0.6, the three best). A bigger pool — the joints of a
+100,000-joint skeleton — is first narrowed by a deletion index (the SymSpell idea):
+each candidate is filed under itself and under every string one character shorter,
+and a name looks itself up with one character deleted, or — when that finds nothing
+and the name is at most :data:`LONG_NAME` long — two. That finds every candidate one
+edit away (a wrong, missing or extra character, two neighbours swapped) and many two
+edits away, in at most (length²) dictionary look-ups whatever the size of the pool;
+only those few are ranked by difflib. So 10,000 misspelt names against
+100,000 joints cost about 10,000 × 60 look-ups, not 10⁹ comparisons. The index is
+built on the first suggestion, so a file with no unknown name never pays for it. A
+name further from every candidate of a big pool gets no suggestion.
 """
 
 from __future__ import annotations
@@ -15,10 +21,11 @@ from __future__ import annotations
 import difflib
 from typing import Iterable
 
-#: How many candidates one suggestion compares at most.
+#: Pools up to this size are compared whole; bigger ones go through the index.
 MAX_COMPARED = 300
-#: How much longer or shorter than the name a candidate may be.
-LENGTH_SLACK = 3
+#: Names longer than this are looked up with one deletion only (two deletions cost
+#: the square of the length in look-ups).
+LONG_NAME = 24
 
 
 class Suggester:
@@ -26,25 +33,36 @@ class Suggester:
 
     def __init__(self, candidates: Iterable[str]):
         self.pool = sorted(set(candidates))
-        self.lowered = {c.lower(): c for c in self.pool}
-        self.by_key: dict[tuple, list[str]] = {}
-        for c in self.pool:
-            if c:
-                self.by_key.setdefault(("first", c[0], len(c)), []).append(c)
-                self.by_key.setdefault(("last", c[-1], len(c)), []).append(c)
+        self._lowered: dict[str, str] | None = None
+        self._deletions: dict[str, list[str]] | None = None
+
+    @property
+    def lowered(self) -> dict[str, str]:
+        if self._lowered is None:
+            self._lowered = {c.lower(): c for c in self.pool}
+        return self._lowered
+
+    def _index(self) -> dict[str, list[str]]:
+        if self._deletions is None:
+            index: dict[str, list[str]] = {}
+            for c in self.pool:
+                index.setdefault(c, []).append(c)
+                for i in range(len(c)):  # a repeated letter files c twice: harmless
+                    index.setdefault(c[:i] + c[i + 1 :], []).append(c)
+            self._deletions = index
+        return self._deletions
 
     def nearby(self, name: str) -> list[str]:
-        """The candidates worth comparing with ``name`` (at most MAX_COMPARED)."""
+        """The candidates worth ranking against ``name``: the whole pool when it is
+        small, else those the deletion index finds (see the module docstring)."""
         if len(self.pool) <= MAX_COMPARED or not name:
             return self.pool
-        found: dict[str, None] = {}
-        for slack in range(LENGTH_SLACK + 1):
-            for size in {len(name) - slack, len(name) + slack}:
-                for key in (("first", name[0], size), ("last", name[-1], size)):
-                    for c in self.by_key.get(key, ()):
-                        found[c] = None
-                        if len(found) >= MAX_COMPARED:
-                            return sorted(found)
+        index = self._index()
+        shorter = [name[:i] + name[i + 1 :] for i in range(len(name))]
+        found = {c: None for v in [name, *shorter] for c in index.get(v, ())}
+        if not found and len(name) <= LONG_NAME:
+            # nothing one edit away: try two deletions from the name
+            found = {c: None for v in shorter for i in range(len(v)) for c in index.get(v[:i] + v[i + 1 :], ())}
         return sorted(found)
 
     def suggest(self, name: str) -> str:

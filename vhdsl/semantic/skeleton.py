@@ -544,6 +544,15 @@ class SkeletonBuilder:
             return decl.parent.span
         return joint.mirror_span or joint.name_span
 
+    def _suggester(self, joints: dict[str, Joint]) -> Suggester:
+        """One did-you-mean index of the joints so far, rebuilt only when a joint was
+        added since (many `mirror`s of unknown joints ask about the same pool)."""
+        cached = self.__dict__.get("_joint_suggester")
+        if cached is None or cached[0] is not joints or cached[1] != len(joints):
+            cached = (joints, len(joints), Suggester(joints))
+            self.__dict__["_joint_suggester"] = cached
+        return cached[2]
+
     # ------------------------------------------------------------------ mirroring
     def mirror(self, decl: ast.MirrorDecl, joints: dict[str, Joint]) -> None:
         root = joints.get(decl.joint.value)
@@ -553,7 +562,7 @@ class SkeletonBuilder:
                     "VH101",
                     f"cannot mirror unknown joint `{decl.joint.value}`",
                     decl.joint.span,
-                    help=did_you_mean(decl.joint.value, joints)
+                    help=did_you_mean(decl.joint.value, self._suggester(joints))
                     or "`mirror` copies a joint declared above it in this skeleton, with its subtree; name one with an l_ or r_ prefix",
                 )
             )

@@ -1,0 +1,81 @@
+"""Did-you-mean against big pools: the deletion index finds one-edit typos among
+100,000 names, ranks the same way as the small-pool comparison, and costs a bounded
+number of look-ups per name (counted, not timed)."""
+
+from __future__ import annotations
+
+import random
+
+from vhdsl.diagnostics import suggest
+from vhdsl.diagnostics.suggest import Suggester, did_you_mean
+
+
+def _typos(name: str, rng: random.Random) -> list[str]:
+    i = rng.randrange(1, len(name) - 1)
+    letters = "abcdefghijklmnopqrstuvwxyz0123456789_"
+    return [
+        name[:i] + name[i + 1 :],  # a missing character
+        name[:i] + rng.choice(letters) + name[i:],  # an extra one
+        name[:i] + name[i + 1] + name[i] + name[i + 2 :],  # two neighbours swapped
+    ]
+
+
+def test_one_edit_typos_are_found_in_a_big_pool():
+    rng = random.Random(14)
+    pool = [f"{rng.choice(['limb', 'seg', 'j'])}_{rng.randrange(10**7):07d}_{rng.choice('xyz')}" for _ in range(50_000)]
+    big = Suggester(pool)
+    assert len(big.pool) > suggest.MAX_COMPARED
+    for name in rng.sample(big.pool, 200):
+        for typo in _typos(name, rng):
+            if typo in big.pool:
+                continue
+            help = big.suggest(typo)
+            assert f"`{name}`" in help, (typo, name, help)
+
+
+def test_a_big_pool_ranks_like_a_small_one():
+    rng = random.Random(7)
+    words = sorted({"".join(rng.choice("abcdefgh") for _ in range(rng.randrange(4, 9))) for _ in range(400)})
+    small = words[:250]
+    for name in rng.sample(small, 60):
+        for typo in _typos(name, rng):
+            whole = did_you_mean(typo, small)  # the whole pool compared
+            padded = Suggester(small + [f"zz{i}qq{i}" for i in range(1000)]).suggest(typo)  # via the index
+            if f"`{name}`" in whole:
+                assert f"`{name}`" in padded, (typo, whole, padded)
+
+
+def test_no_close_name_costs_a_bounded_number_of_look_ups(monkeypatch):
+    pool = [f"limb_{i:06d}" for i in range(20_000)]
+    big = Suggester(pool)
+    index = big._index()
+
+    class Counting(dict):
+        gets = 0
+
+        def get(self, key, default=None):
+            Counting.gets += 1
+            return super().get(key, default)
+
+    big._deletions = Counting(index)
+    assert big.suggest("missing_parent_name") == ""
+    n = len("missing_parent_name")
+    assert Counting.gets <= 1 + n + n * n  # whatever the size of the pool
+    Counting.gets = 0
+    assert big.suggest("lmib_000123") == "did you mean `limb_000123`?"
+    assert Counting.gets <= 1 + len("lmib_000123")  # found one edit away: no second pass
+
+
+def test_many_misspelt_joints_in_a_big_skeleton_each_get_their_suggestion(tmp_path):
+    from vhdsl.semantic.loader import analyze_text
+
+    joints = "".join(f"  joint limb_{i:05d} of root {{ at (0, 0.001, 0) m; dof rx }}\n" for i in range(2000))
+    keys = ";\n".join(f"    lmib_{i:05d}.rx = 0 deg" for i in range(0, 2000, 10))
+    text = "skeleton S {\n  joint root root { at (0, 1, 0) m; dof rx }\n" + joints + "}\nmotion m of S {\n  duration 1 s\n  key 0 s {\n" + keys + "\n  }\n}\n"
+    _, diagnostics, _ = analyze_text(text, str(tmp_path / "m.vh"))
+    unknown = [d for d in diagnostics if d.code == "VH101"]
+    assert len(unknown) == 200
+    for d in unknown:
+        wrong = d.message.split("`")[-2]  # "... has no joint `lmib_00010`"
+        assert wrong.startswith("lmib_")
+        assert d.help == f"did you mean `limb_{wrong[5:]}`?", (d.message, d.help)
