@@ -103,10 +103,29 @@ def test_long_chains_compile_to_every_target(tmp_path):
     xml.dom.minidom.parse(str(tmp_path / "c.x3d"))
 
 
-def test_back_ends_emit_as_deep_as_check_allows():
-    from vhdsl.backends import targets
+def test_back_ends_do_not_recurse_per_level():
+    """The deepest tree the check accepts is written by every back end with Python's
+    recursion limit far below its depth: the tree walks are iterative."""
+    import sys
 
-    assert targets.MAX_JOINT_DEPTH == MAX_JOINT_DEPTH
+    from vhdsl.backends.targets import TARGETS, emit_model
+    from vhdsl.ir.model import Model
+    from vhdsl.semantic.loader import analyze_text
+
+    text = chain(MAX_JOINT_DEPTH) + "motion m of S { duration 1 s; key 0 s { l_j500.rx = 0 deg } key 1 s { l_j500.rx = 9 deg } }\n"
+    program, diagnostics, sources = analyze_text(text, "deep.vh")
+    assert program is not None, diagnostics
+    model = Model(program, diagnostics, sources)
+    for target in TARGETS:  # lowered and sampled first: the IR is not what is tested here
+        emit_model(model, target, fps=10)
+    limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(MAX_JOINT_DEPTH // 4)
+    try:
+        for target in TARGETS:
+            out = emit_model(model, target, fps=10)
+            assert len(out) > 100 * MAX_JOINT_DEPTH
+    finally:
+        sys.setrecursionlimit(limit)
 
 
 def test_joint_tree_depth_limit(tmp_path):

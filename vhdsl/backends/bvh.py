@@ -38,6 +38,7 @@ import numpy as np
 
 from vhdsl.backends import numbers
 from vhdsl.backends.local import local_transforms
+from vhdsl.backends.tree import walk
 from vhdsl.diagnostics import Diagnostic, diagnostic
 from vhdsl.ir.rotations import euler_from_matrix
 
@@ -208,8 +209,15 @@ def emit(skeleton, motions, *, fps: float | None = None, report=None, unit: str 
         sites_of.setdefault(site.joint, []).append(site)
     lines = ["HIERARCHY"]
 
-    def write(j: int, depth: int) -> None:
+    # The hierarchy in document order without recursion (vhdsl.backends.tree.walk).
+    for j, depth, closing in walk(children, [0]):
         pad = "\t" * depth
+        if closing:
+            if j not in children and sites_of.get(j):
+                end = np.asarray(sites_of[j][0].offset) * scale
+                lines.extend([f"{pad}\tEnd Site", f"{pad}\t{{", f"{pad}\t\tOFFSET {' '.join(_number(v) for v in end)}", f"{pad}\t}}"])
+            lines.append(f"{pad}}}")
+            continue
         plan = plans[j]
         keyword = "ROOT" if depth == 0 else "JOINT"
         lines.append(f"{pad}{keyword} {plan.name}")
@@ -217,14 +225,6 @@ def emit(skeleton, motions, *, fps: float | None = None, report=None, unit: str 
         lines.append(f"{pad}\tOFFSET {' '.join(_number(v) for v in plan.offset)}")
         if plan.channels:
             lines.append(f"{pad}\tCHANNELS {len(plan.channels)} {' '.join(name for name, _ in plan.channels)}")
-        for child in children.get(j, []):
-            write(child, depth + 1)
-        if j not in children and sites_of.get(j):
-            end = np.asarray(sites_of[j][0].offset) * scale
-            lines.extend([f"{pad}\tEnd Site", f"{pad}\t{{", f"{pad}\t\tOFFSET {' '.join(_number(v) for v in end)}", f"{pad}\t}}"])
-        lines.append(f"{pad}}}")
-
-    write(0, 0)
     motion = motions[0] if motions else None
     if motion is None:
         q = np.zeros((1, len(skeleton.dofs)))

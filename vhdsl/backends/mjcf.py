@@ -37,6 +37,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from vhdsl.backends.tree import walk
 from vhdsl.ir.rotations import matrix_to_quaternion
 
 MIN_MASS = 1e-12  # kg: massless moving bodies are rejected; small enough not to show in the COM
@@ -49,11 +50,13 @@ def _numbers(values) -> str:
     return " ".join(repr(float(v)) for v in np.ravel(values))
 
 
-def body_inertial(skeleton, joint: int) -> tuple[float, np.ndarray, np.ndarray]:
+def body_inertial(skeleton, joint: int, members=None) -> tuple[float, np.ndarray, np.ndarray]:
     """(mass, com (3,), inertia (3, 3) about that com) of all segments of ``joint``,
     in the joint's frame (parallel-axis theorem to combine them), as the data gives
-    it (see :func:`valid_inertia` for what MuJoCo accepts)."""
-    members = [s for s in skeleton.segments if s.joint == joint]
+    it (see :func:`valid_inertia` for what MuJoCo accepts). ``members``: the joint's
+    segments when the caller has them by joint (else they are looked up)."""
+    if members is None:
+        members = [s for s in skeleton.segments if s.joint == joint]
     mass = sum(s.mass for s in members)
     if mass <= 0.0:
         return 0.0, np.zeros(3), np.zeros((3, 3))
@@ -100,12 +103,20 @@ def to_mjcf(skeleton, motions=(), *, fps: float | None = None, where=None, warni
         text = where.where(span) if where is not None else ""
         return f"  <!-- {_comment_text(text)} -->" if text else ""
 
+    segments_of: dict[int, list] = {}
+    for s in skeleton.segments:
+        segments_of.setdefault(s.joint, []).append(s)
+    sites_of: dict[int, list] = {}
+    for site in skeleton.sites:
+        sites_of.setdefault(site.joint, []).append(site)
+
     def body(j: int, depth: int) -> None:
+        """The opening of joint j's body, its inertial, joints, geoms and sites."""
         joint = skeleton.joints[j]
         pad = "  " * depth
         quat = matrix_to_quaternion(joint.rest_rotation)
         lines.append(f"{pad}<body name={quoteattr(joint.name)} pos=\"{_numbers(joint.offset)}\" quat=\"{_numbers(quat)}\">{comment(joint.span)}")
-        mass, com, inertia = body_inertial(skeleton, j)
+        mass, com, inertia = body_inertial(skeleton, j, segments_of.get(j, []))
         if mass <= 0.0:
             mass, inertia = MIN_MASS, np.eye(3) * MIN_MASS
         else:
@@ -120,20 +131,21 @@ def to_mjcf(skeleton, motions=(), *, fps: float | None = None, where=None, warni
             lo, hi = dof.limits
             limits = f' range="{_numbers([lo, hi])}"' if np.isfinite(lo) and np.isfinite(hi) else ""
             lines.append(f'{pad}  <joint name={quoteattr(dof.name)} type="{kind}" axis="{_numbers(dof.axis)}"{limits}/>')
-        for s in skeleton.segments:
-            if s.joint == j and s.length > 0:
+        for s in segments_of.get(j, ()):
+            if s.length > 0:
                 lines.append(
                     f'{pad}  <geom name={quoteattr(s.name)} type="capsule" fromto="0.0 0.0 0.0 {_numbers(s.end)}" size="{CAPSULE_RADIUS * s.length!r}" contype="0" conaffinity="0" mass="0"/>'
                 )
-        for site in skeleton.sites:
-            if site.joint == j:
-                lines.append(f'{pad}  <site name={quoteattr(site.name)} pos="{_numbers(site.offset)}"/>')
-        for child in children.get(j, []):
-            body(child, depth + 1)
-        lines.append(f"{pad}</body>")
+        for site in sites_of.get(j, ()):
+            lines.append(f'{pad}  <site name={quoteattr(site.name)} pos="{_numbers(site.offset)}"/>')
 
-    for root in children.get(-1, []):
-        body(root, 2)
+    # Bodies nested as the tree, in document order without recursion (tree.walk);
+    # segments and sites by joint, so a body costs its own parts, not the whole list.
+    for j, depth, closing in walk(children, children.get(-1, [])):
+        if closing:
+            lines.append("  " * (depth + 2) + "</body>")
+        else:
+            body(j, depth + 2)
     lines.append("  </worldbody>")
     lines += _keyframes(skeleton, motions, fps)
     lines.append("</mujoco>")

@@ -64,66 +64,11 @@ def select(model, *, motion: str | None = None, all_motions: bool = False, skele
     return model.skeleton(), []
 
 
-#: A thread's stack for emitting (bytes). The back ends and their templates write the
-#: joint tree as nested nodes, recursing once per level; the semantic check bounds the
-#: depth (MAX_JOINT_DEPTH, VH117), and this stack and recursion limit are sized so that
-#: a tree of that depth is written without a RecursionError.
-EMIT_STACK = 512 * 1024 * 1024
-FRAMES_PER_LEVEL = 40
-#: The deepest joint tree to emit: the semantic check's MAX_JOINT_DEPTH (a back end
-#: reads the IR only, so the number is repeated here; tests/robustness/test_limits.py
-#: holds the two equal).
-MAX_JOINT_DEPTH = 1000
-
-
-#: Frames the caller and a back end's own calls may use besides the tree's levels.
-SHALLOW_MARGIN = 300
-
-
-def tree_depth(parents) -> int:
-    """Joints on the longest root-to-leaf path, from a parents-first array (−1 = root)."""
-    depth: list[int] = []
-    for p in parents:
-        depth.append(1 if p < 0 else depth[p] + 1)
-    return max(depth, default=0)
-
-
 def emit_model(model, target: str, **options) -> str | bytes:
-    """:func:`emit_tree` in a thread whose stack and recursion limit fit the deepest
-    joint tree the check accepts (see :data:`EMIT_STACK`)."""
-    import sys
-    import threading
-
-    # Most trees are shallow: those are written in the caller's thread (starting a
-    # thread with a big stack costs more than emitting a small file).
-    try:
-        sk, _ = select(model, motion=options.get("motion"), all_motions=options.get("all_motions", False), skeleton=options.get("skeleton"))
-    except SelectionError:
-        sk = None  # emit_tree raises it again, with the same message
-    if sk is None or tree_depth(sk.parents) * FRAMES_PER_LEVEL + SHALLOW_MARGIN < sys.getrecursionlimit():
-        return emit_tree(model, target, **options)
-    result: dict = {}
-
-    def run():
-        try:
-            result["value"] = emit_tree(model, target, **options)
-        except BaseException as error:  # noqa: BLE001 - re-raised in the caller's thread
-            result["error"] = error
-
-    limit = sys.getrecursionlimit()
-    previous = threading.stack_size()
-    sys.setrecursionlimit(max(limit, FRAMES_PER_LEVEL * MAX_JOINT_DEPTH + 2000))
-    try:
-        threading.stack_size(EMIT_STACK)
-        thread = threading.Thread(target=run, name="vhc-emit")
-        thread.start()
-    finally:
-        threading.stack_size(previous)
-    thread.join()
-    sys.setrecursionlimit(limit)
-    if "error" in result:
-        raise result["error"]
-    return result["value"]
+    """:func:`emit_tree`: every back end walks the joint tree without recursion
+    (:mod:`vhdsl.backends.tree`), so any depth the check accepts is written in the
+    caller's thread."""
+    return emit_tree(model, target, **options)
 
 
 def emit_tree(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True, warnings: list | None = None, animation: str = "interpolators", unit: str = "cm") -> str | bytes:

@@ -2,7 +2,9 @@
 
 Mapping (docs/backends.md has the full table):
 
-* joint j -> ``DEF <j> Transform { translation offset rotation rest_rotation }``:
+* joint j -> ``DEF <j> Transform { translation offset rotation rest_rotation }``
+  (nested as the tree; the template loops over :func:`vhdsl.backends.tree.walk`'s
+  order, so no depth recurses):
   VRML's Transform applies T(translation)·R(rotation) to its children, which is the
   IR's local joint transform [rest_rotation | offset] at the rest pose, and the
   interpolators write the full local transform (DOFs included) while a motion plays.
@@ -21,6 +23,7 @@ from __future__ import annotations
 from vhdsl.backends import numbers
 from vhdsl.backends.scene import Options, bone_rotation, bone_scale, build_world, motion_contexts, vrml_string, world_context
 from vhdsl.backends.templating import render
+from vhdsl.backends.tree import walk
 
 
 def _original(name: str | None) -> str:
@@ -60,14 +63,20 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             "translation": fmt.vec(j.offset),
             "rotation": fmt.rotation(j.rest_rotation),
             "segments": segs,
-            "children": [joint_context(c, depth + 1) for c in world.children.get(index, [])],
+            "close": False,
         }
 
-    root = joint_context(world.children[-1][0], 0)
+    # The tree as a flat list in document order (see vhdsl.backends.tree): a joint's
+    # context where its node opens, {"close": True, "pad"} where it closes.
+    nodes = [
+        {"close": True, "pad": "    " * depth} if closing else joint_context(j, depth)
+        for j, depth, closing in walk(world.children, world.children[-1][:1])
+    ]
     motions = motion_contexts(world.keys, fmt, where, enabled_first=enabled_first)
     return {
         **world_context(world, skeleton, title=title, source=source),
-        "root": root,
+        "root": nodes[0],
+        "nodes": nodes,
         "motions": motions,
     }
 

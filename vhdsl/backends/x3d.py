@@ -48,6 +48,7 @@ from vhdsl.backends import names, numbers
 from vhdsl.backends.animation import hanim_fields, rest_frames
 from vhdsl.backends.scene import Options, bone_rotation, bone_scale, build_world, mfstring, motion_contexts, world_context
 from vhdsl.backends.templating import render
+from vhdsl.backends.tree import walk
 
 VERSIONS = {
     "3.3": {"version": "3.3", "component": "H-Anim", "hanim_version": "2.0", "has_loa": False, "names": "2006"},
@@ -194,10 +195,17 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             "center": fmt.vec(cj),
             "limits": limit_ctx,
             "segments": segs,
-            "children": [joint_context(ch, depth + 1) for ch in world.children.get(index, [])],
+            "container": "skeleton" if depth == 0 else None,
+            "close": False,
         }
 
-    root = joint_context(world.children[-1][0], 0)
+    # The tree as a flat list in document order (see vhdsl.backends.tree): a joint's
+    # context where its node opens, {"close": True, pads} where it closes.
+    nodes = [
+        {"close": True, "pad": "      " + "  " * depth, "cpad": "    " + "    " * depth} if closing else joint_context(j, depth)
+        for j, depth, closing in walk(world.children, world.children[-1][:1])
+    ]
+    root = nodes[0]
     hanim_motions = []
     if options.animation == "hanim-motion":
         from vhdsl.backends import hanim_motion
@@ -231,6 +239,7 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             **order,
         },
         "root": root,
+        "nodes": nodes,
         "motions": motions,
         "metadata_name": METADATA_NAME,
     }
