@@ -62,18 +62,26 @@ class LimitsBetweenKeys(Rule):
                 key_times = lowered.key_times()
             edges = np.unique(np.concatenate([[0.0], key_times, [lowered.duration]]))
             edges = edges[(edges >= 0) & (edges <= lowered.duration)]
-            inside = (edges[:-1, None] + np.diff(edges)[:, None] * (np.arange(1, SUBDIVISIONS) / SUBDIVISIONS)[None, :]).ravel()
-            grid = lowered.times_at(FINE_RATE)
-            times = np.unique(np.concatenate([edges, inside, grid]))
-            values = lowered.values_at(times)
+            # Step and linear interpolation (no slerp, no displacement) stay between the
+            # values at their own key times, so those times are exact; a curve (bspline,
+            # slerp) is sampled inside every interval and on a fine grid as well.
+            curved = hasattr(lowered, "displacement") or lowered.interpolation not in ("step", "linear") or bool(lowered.slerp_joints)
             limits = lowered.skeleton.dof_limits
-            over = values - limits[None, :, 1]
-            under = limits[None, :, 0] - values
-            excess = np.maximum(over, under)
-            bad = np.flatnonzero((excess > SLACK).any(axis=0))
-            for d in bad:
-                i = int(np.argmax(excess[:, d]))
-                yield self._report(lowered, d, times[i], values[i, d], excess[i, d], motion)
+            worst = np.full(limits.shape[0], -np.inf)
+            worst_t = np.zeros(limits.shape[0])
+            worst_v = np.zeros(limits.shape[0])
+            for times in _sample_times(edges, lowered, curved):
+                values = lowered.values_at(times)
+                excess = np.maximum(values - limits[None, :, 1], limits[None, :, 0] - values)
+                i = np.argmax(excess, axis=0)
+                columns = np.arange(excess.shape[1])
+                here = excess[i, columns]
+                better = here > worst  # strictly: the earliest time of the largest excess
+                worst[better] = here[better]
+                worst_t[better] = times[i[better]]
+                worst_v[better] = values[i[better], columns[better]]
+            for d in np.flatnonzero(worst > SLACK):
+                yield self._report(lowered, d, worst_t[d], worst_v[d], worst[d], motion)
 
     def _report(self, lowered, d: int, t: float, value: float, excess: float, motion):
         skeleton = lowered.skeleton
@@ -101,6 +109,29 @@ class LimitsBetweenKeys(Rule):
             labels=labels,
             help="add a key where it overshoots, interpolate linearly, or derive a constrained motion (`from`), which stays inside the limits",
         )
+
+
+#: Key intervals sampled per pass: memory stays bounded (a million keys of a cubic
+#: would be 32 million samples at once).
+INTERVALS_PER_PASS = 8192
+
+
+def _sample_times(edges: np.ndarray, lowered, curved: bool):
+    """The sample times, ascending, in passes of at most INTERVALS_PER_PASS intervals
+    (neighbouring passes share their edge)."""
+    if not curved:
+        for start in range(0, len(edges), INTERVALS_PER_PASS * SUBDIVISIONS):
+            yield edges[start : start + INTERVALS_PER_PASS * SUBDIVISIONS]
+        return
+    fractions = np.arange(1, SUBDIVISIONS) / SUBDIVISIONS
+    for start in range(0, max(1, len(edges) - 1), INTERVALS_PER_PASS):
+        part = edges[start : start + INTERVALS_PER_PASS + 1]
+        inside = (part[:-1, None] + np.diff(part)[:, None] * fractions[None, :]).ravel()
+        # the fine grid's points k/FINE_RATE within this pass (as times_at makes them)
+        first = int(np.ceil(part[0] * FINE_RATE - 1e-9))
+        last = min(int(np.floor(part[-1] * FINE_RATE + 1e-9)), int(np.floor(lowered.duration * FINE_RATE + 1e-9)))
+        grid = np.arange(max(first, 0), last + 1) / FINE_RATE if last >= first else np.zeros(0)
+        yield np.unique(np.concatenate([part, inside, grid]))
 
 
 def _bracket(lowered, d: int, t: float):
