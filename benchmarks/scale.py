@@ -9,7 +9,10 @@ input, size, command, wall seconds, peak resident memory (MB, the child's
 
 ``--scale 0.1`` makes every input a tenth as big (a quick look; the targets are for
 ``--scale 1``). As a reference in the same run, each input is also read and split into
-words by plain Python (``reference`` rows): the least any command must do.
+words by plain Python (``reference`` rows): the least any command must do; and parsed
+alone (``parse only`` rows): the syntax stage every command starts with, so that what a
+command takes beyond it is visibly the later stages' (semantic check, IR, rules,
+formatter, back end).
 
 The inputs:
 
@@ -151,6 +154,12 @@ def measure(argv: list[str], timeout: float) -> tuple[float, float, int | str]:
 
 
 REFERENCE = "import sys; len(open(sys.argv[1], encoding='utf-8').read().split())"
+#: The syntax stage alone (lexer, LALR parser, AST): what every command pays first, so
+#: the rest of a command's time is the semantic stage, IR, rules, formatter or back end.
+PARSE_ONLY = (
+    "import sys; from vhdsl.source import SourceFile; from vhdsl.syntax.parser import parse_source; "
+    "data = open(sys.argv[1], 'rb').read(); parse_source(SourceFile(sys.argv[1], data.decode('utf-8'), data))"
+)
 
 
 def main() -> None:
@@ -173,6 +182,8 @@ def main() -> None:
         limit_s, limit_mb = (60, 3072) if name in BIG else (10, 2048)
         wall, peak, status = measure([sys.executable, "-c", REFERENCE, str(path)], args.timeout)
         print(f"| {name} | {size} | reference (read + split) | {wall:.1f} | {peak:.0f} | {status} | |", flush=True)
+        wall, peak, status = measure([sys.executable, "-c", PARSE_ONLY, str(path)], args.timeout)
+        print(f"| {name} | {size} | parse only (syntax stage) | {wall:.1f} | {peak:.0f} | {status} | |", flush=True)
         for command in commands:
             wall, peak, status = measure(command_line(command, path, folder), args.timeout)
             held = "yes" if status != "timeout" and wall < limit_s and peak < limit_mb else "no"

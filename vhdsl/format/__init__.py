@@ -68,8 +68,9 @@ def check_equivalent(original: SourceFile, formatted: str, before=None) -> str |
         return f"the formatted text does not parse: {problems[0].message}"
     if before != after:
         return "the formatted text parses to a different AST"
-    lost = comment_texts(original.text) - comment_texts(formatted)
-    extra = comment_texts(formatted) - comment_texts(original.text)
+    kept, written = comment_texts(original.text), comment_texts(formatted)  # one scan each
+    lost = kept - written
+    extra = written - kept
     if lost or extra:
         return f"comments differ: lost {sorted(lost)[:3]}, added {sorted(extra)[:3]}"
     return None
