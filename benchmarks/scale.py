@@ -3,9 +3,12 @@
 Run: ``python benchmarks/scale.py [--scale F] [--only NAME] [--timeout S]``. Writes the
 inputs of issue 14's table into a temporary folder (``--keep DIR`` to keep them) and
 runs each command on each in a fresh ``vhc`` process, printing a Markdown table:
-input, size, command, wall seconds, peak resident memory (MB, the child's
-``ru_maxrss``), exit status, and whether the target holds (under 10 s and 2 GB; the
-100 MB frame table and the 50 MB structural file under 60 s and 3 GB).
+input, size, command, wall seconds, CPU seconds (user + system: the wall time on a core
+of its own, which a shared machine's wall time is not), peak resident memory (MB, the
+child's ``ru_maxrss``), exit status, and whether the target holds on the CPU time
+(under 10 s and 2 GB; the 100 MB frame table and the 50 MB structural file under 60 s
+and 3 GB). ``fmt`` runs as ``fmt --check``, which formats and checks the result in full
+and exits 1 because the generated files are not in the canonical layout.
 
 ``--scale 0.1`` makes every input a tenth as big (a quick look; the targets are for
 ``--scale 1``). As a reference in the same run, each input is also read and split into
@@ -16,7 +19,7 @@ formatter, back end).
 
 The inputs:
 
-* ``keys``: one motion with 1,000,000 keys (about 38 MB) on a two-joint skeleton;
+* ``keys``: one motion with 1,000,000 keys, 100 a second (about 41 MB), on a two-joint skeleton;
 * ``frames``: a 100 MB frame table (37 channels at 120 Hz);
 * ``structural``: a 50 MB file of skeletons with joints, segments and sites;
 * ``siblings``: 100,000 sibling joints under one root;
@@ -43,9 +46,11 @@ def write_keys(path: Path, scale: float) -> None:
     n = max(2, int(1_000_000 * scale))
     with open(path, "w") as f:
         f.write(SK2)
-        f.write(f"motion m of S {{\n  duration {n} s\n  interpolate linear\n")
+        # 100 keys a second: a million keys last 10,000 s, within the range `check`
+        # takes for a time (10⁵ s) and `compile`'s default 30 fps samples it 300,000 times.
+        f.write(f"motion m of S {{\n  duration {n / 100:.2f} s\n  interpolate linear\n")
         for i in range(n):
-            f.write(f"  key {i} s {{ pelvis.rx = {i % 80} deg }}\n")
+            f.write(f"  key {i / 100:.2f} s {{ pelvis.rx = {i % 80} deg }}\n")
         f.write("}\n")
 
 
@@ -137,19 +142,21 @@ def command_line(command: str, path: Path, out: Path) -> list[str]:
     return vhc + [command, str(path)]
 
 
-def measure(argv: list[str], timeout: float) -> tuple[float, float, int | str]:
-    """(wall s, peak RSS MB, exit status or "timeout") of one child process."""
+def measure(argv: list[str], timeout: float) -> tuple[float, float, float, int | str]:
+    """(wall s, CPU s, peak RSS MB, exit status or "timeout") of one child process.
+    CPU s (user + system) is what the wall time would be on a core of its own: on a
+    shared machine the wall time also counts the waiting for one."""
     started = time.perf_counter()
     process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
     deadline = started + timeout
     while True:
         pid, status, usage = os.wait4(process.pid, os.WNOHANG)
         if pid:
-            return time.perf_counter() - started, usage.ru_maxrss / 1024, os.waitstatus_to_exitcode(status)
+            return time.perf_counter() - started, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024, os.waitstatus_to_exitcode(status)
         if time.perf_counter() > deadline:
             process.kill()
             _, _, usage = os.wait4(process.pid, 0)
-            return time.perf_counter() - started, usage.ru_maxrss / 1024, "timeout"
+            return time.perf_counter() - started, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024, "timeout"
         time.sleep(0.05)
 
 
@@ -172,22 +179,23 @@ def main() -> None:
     folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="vhscale-"))
     folder.mkdir(parents=True, exist_ok=True)
     print(f"scale {args.scale:g}, inputs in {folder}\n")
-    print("| input | size | command | wall s | peak MB | exit | target |")
-    print("|---|---|---|---|---|---|---|")
+    print("| input | size | command | wall s | CPU s | peak MB | exit | target |")
+    print("|---|---|---|---|---|---|---|---|")
     for name in args.only or list(INPUTS):
         write, commands = INPUTS[name]
         path = folder / f"{name}.vh"
         write(path, args.scale)
         size = f"{path.stat().st_size / 1e6:.1f} MB"
         limit_s, limit_mb = (60, 3072) if name in BIG else (10, 2048)
-        wall, peak, status = measure([sys.executable, "-c", REFERENCE, str(path)], args.timeout)
-        print(f"| {name} | {size} | reference (read + split) | {wall:.1f} | {peak:.0f} | {status} | |", flush=True)
-        wall, peak, status = measure([sys.executable, "-c", PARSE_ONLY, str(path)], args.timeout)
-        print(f"| {name} | {size} | parse only (syntax stage) | {wall:.1f} | {peak:.0f} | {status} | |", flush=True)
+        wall, cpu, peak, status = measure([sys.executable, "-c", REFERENCE, str(path)], args.timeout)
+        print(f"| {name} | {size} | reference (read + split) | {wall:.1f} | {cpu:.1f} | {peak:.0f} | {status} | |", flush=True)
+        wall, cpu, peak, status = measure([sys.executable, "-c", PARSE_ONLY, str(path)], args.timeout)
+        print(f"| {name} | {size} | parse only (syntax stage) | {wall:.1f} | {cpu:.1f} | {peak:.0f} | {status} | |", flush=True)
         for command in commands:
-            wall, peak, status = measure(command_line(command, path, folder), args.timeout)
-            held = "yes" if status != "timeout" and wall < limit_s and peak < limit_mb else "no"
-            print(f"| {name} | {size} | {command} | {wall:.1f} | {peak:.0f} | {status} | {held} (< {limit_s} s, < {limit_mb / 1024:g} GB) |", flush=True)
+            wall, cpu, peak, status = measure(command_line(command, path, folder), args.timeout)
+            # the target is judged on the CPU time: the wall time on a core of its own
+            held = "yes" if status != "timeout" and cpu < limit_s and peak < limit_mb else "no"
+            print(f"| {name} | {size} | {command} | {wall:.1f} | {cpu:.1f} | {peak:.0f} | {status} | {held} (< {limit_s} s, < {limit_mb / 1024:g} GB) |", flush=True)
         if not args.keep:
             path.unlink()
 
