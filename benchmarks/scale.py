@@ -7,7 +7,7 @@ input, size, command, wall seconds, CPU seconds (user + system: the wall time on
 of its own, which a shared machine's wall time is not), peak resident memory (MB, the
 child's ``ru_maxrss``), exit status, and whether the target holds on the CPU time
 (under 10 s and 2 GB; the 100 MB frame table and the 50 MB structural file under 60 s
-and 3 GB). ``fmt`` runs as ``fmt --check``, which formats and checks the result in full
+and 3 GB; the seconds scaled with ``--scale``, the memory not). ``fmt`` runs as ``fmt --check``, which formats and checks the result in full
 and exits 1 because the generated files are not in the canonical layout.
 
 ``--scale 0.1`` makes every input a tenth as big (a quick look; the targets are for
@@ -193,9 +193,11 @@ def main() -> None:
         print(f"| {name} | {size} | parse only (syntax stage) | {wall:.1f} | {cpu:.1f} | {peak:.0f} | {status} | |", flush=True)
         for command in commands:
             wall, cpu, peak, status = measure(command_line(command, path, folder), args.timeout)
-            # the target is judged on the CPU time: the wall time on a core of its own
-            held = "yes" if status != "timeout" and cpu < limit_s and peak < limit_mb else "no"
-            print(f"| {name} | {size} | {command} | {wall:.1f} | {cpu:.1f} | {peak:.0f} | {status} | {held} (< {limit_s} s, < {limit_mb / 1024:g} GB) |", flush=True)
+            # the target is judged on the CPU time (the wall time on a core of its own),
+            # scaled with the input: at --scale 0.1 a 10 s target is 1 s
+            seconds = limit_s * min(1.0, args.scale)
+            held = "yes" if status != "timeout" and cpu < seconds and peak < limit_mb else "no"
+            print(f"| {name} | {size} | {command} | {wall:.1f} | {cpu:.1f} | {peak:.0f} | {status} | {held} (< {seconds:g} s, < {limit_mb / 1024:g} GB) |", flush=True)
         if not args.keep:
             path.unlink()
 
