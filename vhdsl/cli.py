@@ -150,7 +150,7 @@ def find_files(paths: list[str]):
 
     try:
         finder = ConfigFinder()
-        return collect_files(paths, skip=finder.skip, gitignore=finder.respect_gitignore)
+        return collect_files(paths, skip=finder.skip, gitignore=finder.respect_gitignore, include=finder.include)
     except ConfigError as error:
         raise UsageError(str(error)) from None
 

@@ -135,10 +135,13 @@ def ignored(path: Path, is_dir: bool, ignores: list[GitIgnore]) -> bool:
     return bool(verdict)
 
 
-def walk(folder: Path, skip: Skip | None = None, gitignore: bool = True):
+def walk(folder: Path, skip: Skip | None = None, gitignore: bool = True, include=None):
     """Every ``*.vh`` file below ``folder`` (see the module docstring for what is
-    skipped), sorted by their path parts relative to ``folder``."""
-    from vhdsl.importers import is_foreign  # lazily: the registry of foreign suffixes
+    skipped), sorted by their path parts relative to ``folder``; also the foreign files
+    walks pick up (``.bvh``: :data:`vhdsl.importers.WALKED`) and the other foreign files
+    (``.x3d``, ``.wrl``, ...: usually vhc's own output) that ``include(path)`` accepts
+    (a configuration's ``extend-include`` globs)."""
+    from vhdsl.importers import is_foreign, walked  # lazily: the registry of foreign suffixes
 
     root = folder.resolve()
     base = [g for g in (_gitignore(f) for f in _ancestors_to_repository(root)) if g] if gitignore else []
@@ -164,6 +167,8 @@ def walk(folder: Path, skip: Skip | None = None, gitignore: bool = True):
             if not (n.endswith(".vh") or is_foreign(n)):  # .vh and the importers' formats (.bvh, ...)
                 continue
             path = here / n
+            if not n.endswith(".vh") and not walked(n) and not (include is not None and include(path)):
+                continue
             if gitignore and ignored(path.resolve(), False, ignores):
                 continue
             if skip is not None and skip(path, False):
@@ -172,7 +177,7 @@ def walk(folder: Path, skip: Skip | None = None, gitignore: bool = True):
     return sorted(found, key=lambda p: p.relative_to(folder).parts)
 
 
-def collect_files(paths: list[str], skip: Skip | None = None, gitignore=True) -> tuple[list[str], list[Diagnostic]]:
+def collect_files(paths: list[str], skip: Skip | None = None, gitignore=True, include=None) -> tuple[list[str], list[Diagnostic]]:
     """(the .vh files named by ``paths``, VH901 for each path that does not exist).
     ``gitignore``: whether to respect .gitignore, or a function of the folder walked
     that says so (its configuration's ``respect-gitignore``).
@@ -198,7 +203,7 @@ def collect_files(paths: list[str], skip: Skip | None = None, gitignore=True) ->
         path = Path(raw)
         if path.is_dir():
             respect = gitignore(path) if callable(gitignore) else gitignore
-            for file in walk(path, skip, respect):
+            for file in walk(path, skip, respect, include):
                 add(file, str(file))
         elif path.is_file():
             add(path, raw)

@@ -1,5 +1,6 @@
-"""`vhc import FILE.bvh [-o OUT.vh] [--unit cm|mm|m|in] [--lenient]`: a foreign file as
-a canonical .vh module (one skeleton, one dense motion), on standard output or in OUT.
+"""`vhc import FILE [-o OUT.vh] [--unit cm|mm|m|in] [--lenient]`: a foreign file (BVH;
+an H-Anim figure in X3D XML, X3D classic or VRML97, gzipped or not) as a canonical .vh
+module (its skeleton and motions), on standard output or in OUT.
 
 The importer's diagnostics (at the foreign file's line and column) go to stderr; on an
 error nothing is written and an existing OUT is left untouched. The text is checked
@@ -19,12 +20,13 @@ UNITS = IMPORT_UNITS
 def register(sub) -> None:
     command = sub.add_parser(
         "import",
-        help="convert a BVH file to a .vh module",
-        description="Read a BVH file and write the same skeleton and motion as a canonical .vh module. "
-        "Every other command also reads .bvh directly; this makes the .vh to edit.",
+        help="convert a BVH or H-Anim (.x3d, .x3dv, .wrl, .wrl.gz) file to a .vh module",
+        description="Read a BVH file or an H-Anim figure (X3D XML .x3d, X3D classic .x3dv, VRML97 .wrl; gzipped .x3dz, .x3dvz, .wrz, .gz) "
+        "and write the same skeleton and motions as a canonical .vh module. "
+        "Every other command also reads these files directly; this makes the .vh to edit.",
         epilog="Exit status: 0 written, 1 the file has errors (nothing written), 2 usage, I/O or internal error.",
     )
-    command.add_argument("file", metavar="FILE", help="a .bvh file")
+    command.add_argument("file", metavar="FILE", help="a .bvh, .x3d, .x3dv, .wrl or .wrl.gz file (and .x3dz, .x3dvz, .wrz, .x3d.gz, .x3dv.gz)")
     command.add_argument("-o", "--output", metavar="OUT", help="write the .vh here (default: standard output)")
     import_arguments(command)
     command.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
@@ -35,10 +37,10 @@ def run(args) -> int:
     from pathlib import Path
 
     from vhdsl.diagnostics import diagnostic
-    from vhdsl.importers import import_text, is_foreign
+    from vhdsl.importers import canonical, import_text, is_foreign
 
     if not is_foreign(args.file):
-        raise UsageError(f"`{args.file}` is not a file vhc imports (it reads .bvh)")
+        raise UsageError(f"`{args.file}` is not a file vhc imports (it reads .bvh, .x3d, .x3dv, .wrl, .wrl.gz)")
     if not Path(args.file).is_file():
         why = "is a folder" if Path(args.file).is_dir() else "does not exist"
         print_diagnostics([diagnostic("VH901", f"cannot read `{args.file}`: it {why}", None)], {}, args.format)
@@ -48,6 +50,10 @@ def run(args) -> int:
     with Progress(f"importing {Path(args.file).name}") as progress:
         text, diagnostics, sources = import_text(args.file, import_options(args))
         progress.step()
+        if text is not None and not canonical(args.file):
+            from vhdsl.format import format_text
+
+            text = format_text(text, args.file + ".vh")  # `vhc fmt`'s layout
         status = exit_for(diagnostics)
         if text is not None and status == EXIT_OK:
             problem = _self_check(text, args.output or "<stdout>.vh")

@@ -103,7 +103,7 @@ def run(args) -> int:
         if jobs is None:
             from vhdsl.discovery import collect_files
 
-            files, _ = collect_files(args.paths, skip=finder.skip, gitignore=finder.respect_gitignore)
+            files, _ = collect_files(args.paths, skip=finder.skip, gitignore=finder.respect_gitignore, include=finder.include)
             jobs = (os.cpu_count() or 1) if len(files) >= PARALLEL_FROM else 1
         result = lint_paths(args.paths, finder, jobs=jobs, progress=progress, stdin=stdin)
     except ConfigError as error:

@@ -143,6 +143,12 @@ _TABLE = [
     Code("VH631", "import.x3d-use-without-def", E, "a USE that names no DEF in the X3D file"),
     Code("VH632", "import.x3d-no-humanoid", E, "an X3D file with no HAnimHumanoid to import"),
     Code("VH633", "import.x3d-no-root-joint", E, "an HAnimHumanoid without a root joint in its skeleton field"),
+    Code("VH634", "import.classic-syntax", E, "a VRML97 / X3D classic file with something its syntax does not allow at that point"),
+    Code("VH635", "import.classic-string", E, "a string in a VRML97 / X3D classic file that is not closed"),
+    Code("VH636", "import.classic-version", E, "a VRML file of a version vhc does not read (VRML 1.0)"),
+    Code("VH637", "import.hanim-field-value", E, "an H-Anim field whose value is not the numbers its type needs"),
+    Code("VH638", "import.gzip", E, "a gzipped file that does not expand (or expands beyond 1 GiB)"),
+    Code("VH639", "import.classic-nesting", E, "nodes nested deeper than an H-Anim figure ever is"),
     Code("VH640", "import.hanim-not-imported", Severity.NOTE, "what an imported H-Anim file holds that a .vh module does not"),
     Code("VH740", "formats.x3d33-unnamed", Severity.NOTE, "a joint or segment that X3D 3.3's H-Anim (ISO/IEC 19774:2006) has no name for"),
     # -- the tool

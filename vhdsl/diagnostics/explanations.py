@@ -611,7 +611,7 @@ so the kinematics and the centre of mass, are unchanged.
     # ------------------------------------------------------------------ tool
     "VH630": """
 ## What it does
-Reports an `.x3d` file that is not well-formed XML, at the first place the XML parser stops.
+Reports an X3D XML file (`.x3d`) that is not well-formed XML, at the first place the XML parser stops.
 ## Why
 vhc reads X3D XML with a strict XML parser; nothing can be imported from a file that does not parse.
 ## Example
@@ -740,3 +740,6 @@ Write a `.gif` instead, or install ffmpeg.
 from vhdsl.diagnostics.explanations_bvh import EXPLANATIONS_BVH  # noqa: E402  (VH6xx, VH7xx)
 
 EXPLANATIONS.update(EXPLANATIONS_BVH)
+from vhdsl.diagnostics.explanations_hanim import EXPLANATIONS_HANIM  # noqa: E402  (VH634-VH639)
+
+EXPLANATIONS.update(EXPLANATIONS_HANIM)

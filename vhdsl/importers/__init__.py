@@ -9,7 +9,8 @@ The registry maps a file suffix (lower case, the longest that matches wins, so
   :class:`~vhdsl.source.SourceFile` of the foreign file; every span of the AST and of
   the diagnostics points into it, so `vhc check walk.bvh` underlines the .bvh;
 * ``to_text(source, options) -> (str | None, list[Diagnostic])``: the same module as
-  canonical .vh text (what ``vhc fmt`` would print), for ``vhc import``.
+  .vh text, for ``vhc import``: canonical (what ``vhc fmt`` would print), unless the
+  module sets ``CANONICAL = False``, when `vhc import` runs the formatter on it.
 
 :func:`import_file` and :func:`import_source` are the entry points; the semantic
 loader calls them for any path whose suffix is in :data:`IMPORTERS`, so every command
@@ -25,10 +26,21 @@ from pathlib import Path
 from vhdsl.diagnostics import Diagnostic, diagnostic
 from vhdsl.source import SourceFile, Span
 
-#: suffix -> module that reads it. issue10b adds the H-Anim suffixes here.
+#: suffix -> module that reads it.
 IMPORTERS: dict[str, str] = {
     ".bvh": "vhdsl.importers.bvh",
+    # H-Anim figures: X3D XML, X3D classic, VRML97 (H-Anim 1.1 PROTOs); z / .gz gzipped
+    **{suffix: "vhdsl.importers.hanim" for suffix in (".x3d", ".x3dz", ".x3d.gz", ".x3dv", ".x3dvz", ".x3dv.gz", ".wrl", ".wrz", ".wrl.gz")},
 }
+
+#: the foreign suffixes a folder walk (`vhc lint DIR`, `vhc check DIR`) picks up by
+#: itself: motion capture is source data. H-Anim files are usually what vhc compiled
+#: (a build folder of .x3d beside the .vh), so they are linted when named, or when a
+#: configuration's ``extend-include`` globs name them (docs/cli.md#vhc-lint).
+WALKED: tuple[str, ...] = (".bvh",)
+
+#: the largest file a gzipped one may expand to (a hostile "zip bomb" stops here)
+MAX_EXPANDED = 1 << 30
 
 
 #: The length units a unitless foreign file (BVH) may be read in (``--unit``).
@@ -67,13 +79,29 @@ def is_foreign(path: str | Path) -> bool:
     return any(name.endswith(suffix) for suffix in IMPORTERS)
 
 
+def walked(path: str | Path) -> bool:
+    """Whether a folder walk picks up ``path`` by itself (see :data:`WALKED`)."""
+    return Path(path).name.lower().endswith(WALKED)
+
+
 def read_source(path: str | Path, display: str | None = None) -> tuple[SourceFile | None, Diagnostic | None]:
-    """The foreign file as a SourceFile, or the VH901 / VH005 that says why not."""
+    """The foreign file as a SourceFile, or the VH901 / VH005 / VH638 that says why not.
+    A gzipped file (by its first bytes, whatever its suffix: a .wrl often is one) is
+    expanded: its spans and line:column are those of the expanded text."""
     display = display or str(path)
     try:
         data = Path(path).read_bytes()
     except OSError as error:
         return None, diagnostic("VH901", f"cannot read `{display}`: {error.strerror or error}", None)
+    return decode(data, display)
+
+
+def decode(data: bytes, display: str) -> tuple[SourceFile | None, Diagnostic | None]:
+    """:func:`read_source` for bytes already read."""
+    if data[:2] == b"\x1f\x8b":
+        data, problem = _gunzip(data, display)
+        if problem is not None:
+            return None, problem
     try:
         return SourceFile(display, data.decode("utf-8"), data), None
     except UnicodeDecodeError as error:
@@ -81,6 +109,29 @@ def read_source(path: str | Path, display: str | None = None) -> tuple[SourceFil
         return source, diagnostic(
             "VH005", "this file is not valid UTF-8", Span(display, error.start, error.end), label="invalid byte", help="save the file as UTF-8 (or ASCII)"
         )
+
+
+def _gunzip(data: bytes, display: str) -> tuple[bytes, Diagnostic | None]:
+    import zlib
+
+    inflate = zlib.decompressobj(16 + zlib.MAX_WBITS)
+    out, size = [], 0
+    try:
+        rest = data
+        while rest:
+            chunk = inflate.decompress(rest, 1 << 20)
+            size += len(chunk)
+            out.append(chunk)
+            if size > MAX_EXPANDED:
+                return b"", diagnostic("VH638", f"`{display}` is gzipped and expands to more than {MAX_EXPANDED >> 20} MiB", None, help="vhc reads figures, not archives this size; expand it yourself if it is really one")
+            rest = inflate.unconsumed_tail
+            if inflate.eof:
+                break
+        if not inflate.eof:
+            raise zlib.error("the compressed data ends early")
+    except zlib.error as error:
+        return b"", diagnostic("VH638", f"`{display}` is gzipped but does not expand: {error}", None, help="the file is cut short or damaged; copy it again")
+    return b"".join(out), None
 
 
 def import_source(source: SourceFile, options: ImportOptions | None = None):
@@ -110,4 +161,10 @@ def import_text(path: str | Path, options: ImportOptions | None = None):
     return text, diagnostics, {source.path: source}
 
 
-__all__ = ["IMPORTERS", "LENGTH_UNITS", "ImportOptions", "import_file", "import_source", "import_text", "importer_for", "is_foreign", "read_source"]
+def canonical(path: str | Path) -> bool:
+    """Whether the importer of ``path`` writes `vhc fmt`'s layout itself (its module's
+    ``CANONICAL``, default True); `vhc import` formats the text of one that does not."""
+    return getattr(importer_for(path), "CANONICAL", True)
+
+
+__all__ = ["IMPORTERS", "LENGTH_UNITS", "ImportOptions", "import_file", "import_source", "import_text", "importer_for", "is_foreign", "canonical", "read_source", "walked"]

@@ -40,16 +40,20 @@ import itertools
 import math
 import re
 from dataclasses import dataclass, field
-from xml.parsers import expat
 
 import numpy as np
 
 from vhdsl import hanim
 from vhdsl.diagnostics import Diagnostic, diagnostic
 from vhdsl.hanim.rotations import about_axes, axis_angle_matrices, euler, quaternion
+from vhdsl.importers.hanim_scene import Element, X3DError
 from vhdsl.source import SourceFile, Span
 
-SUFFIXES = (".x3d",)  # the registry (vhdsl/importers/__init__.py, issue9) maps these here
+XML_SUFFIXES = (".x3d", ".x3dz", ".x3d.gz")
+CLASSIC_SUFFIXES = (".x3dv", ".x3dvz", ".x3dv.gz")
+VRML_SUFFIXES = (".wrl", ".wrz", ".wrl.gz")
+CANONICAL = False  # to_text's layout is not `vhc fmt`'s: `vhc import` formats it
+SUFFIXES = XML_SUFFIXES + CLASSIC_SUFFIXES + VRML_SUFFIXES  # the registry (vhdsl/importers/__init__.py) maps these here
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _BAD = re.compile(r"[^A-Za-z0-9_]")
 _RESERVED = {"skeleton", "joint", "segment", "site", "motion", "use", "of", "root", "at", "end", "dof", "key", "mirror", "orient", "length", "direction", "mass", "com", "gyration", "about", "duration", "loop", "once", "interpolate", "rate", "channels", "frames", "table", "profile", "dh", "original"}
@@ -58,65 +62,25 @@ AXIS = {"rx": 0, "ry": 1, "rz": 2}
 LOCKED = 1e-5  # rad: a turn about a locked axis up to this is the file's rounding (6 decimals)
 
 
-class X3DError(Exception):
-    """Abandons the read at a structural problem (one diagnostic)."""
-
-    def __init__(self, diagnostic: Diagnostic):
-        self.diagnostic = diagnostic
+class BadField(Exception):
+    """A field value that is not the numbers it must be: (element, field, why)."""
 
 
-@dataclass
-class Element:
-    """One XML element: ``tag``, ``attrs``, ``start`` (byte offset of ``<``), children."""
-
-    tag: str
-    attrs: dict
-    start: int
-    children: list = field(default_factory=list)
-
-    def span(self, path: str) -> Span:
-        return Span(path, self.start, self.start + 1 + len(self.tag))
-
-
-def parse_xml(source: SourceFile) -> Element:
-    """The element tree with byte offsets (expat, standard library)."""
-    root = Element("#document", {}, 0)
-    stack = [root]
-    parser = expat.ParserCreate()
-
-    def start(tag, attrs):
-        e = Element(tag, attrs, parser.CurrentByteIndex)
-        stack[-1].children.append(e)
-        stack.append(e)
-
-    def end(tag):
-        stack.pop()
-
-    parser.StartElementHandler = start
-    parser.EndElementHandler = end
-    try:
-        parser.Parse(source.data, True)
-    except expat.ExpatError as error:
-        offset = _byte_offset(source.data, error.lineno, error.offset)
-        raise X3DError(diagnostic("VH630", f"this is not well-formed XML: {expat.ErrorString(error.code)}", Span(source.path, offset, offset + 1), help="an X3D XML file must be well-formed XML; check the tag or attribute here"))
-    return root
-
-
-def _byte_offset(data: bytes, line: int, column: int) -> int:
-    """expat's (1-based line, 0-based byte column) as a byte offset."""
-    pos = 0
-    for _ in range(line - 1):
-        nxt = data.find(b"\n", pos)
-        if nxt < 0:
-            break
-        pos = nxt + 1
-    return min(pos + column, max(len(data) - 1, 0))
-
-
-def _floats(text: str | None, default) -> np.ndarray:
+def _floats(e: Element, name: str, default, count: int | None = None) -> np.ndarray:
+    """Field ``name`` of ``e`` as floats (``default`` when absent); BadField when a value
+    is not a finite number or there are not ``count`` of them."""
+    text = e.attrs.get(name)
     if text is None or not text.strip():
         return np.asarray(default, dtype=float)
-    return np.array(text.replace(",", " ").split(), dtype=float)
+    try:
+        v = np.array(text.replace(",", " ").split(), dtype=float)
+    except ValueError:
+        raise BadField(e, name, "is not a list of numbers") from None
+    if not np.isfinite(v).all():
+        raise BadField(e, name, "holds a value that is not a finite number")
+    if count is not None and v.size != count:
+        raise BadField(e, name, f"has {v.size} numbers, not {count}")
+    return v
 
 
 @dataclass
@@ -144,16 +108,20 @@ class Joint:
 
 @dataclass
 class Plan:
+    """What is imported: the skeleton's name and element, its joints, motions, the notes
+    (VH640) and the ``syntax`` of the file ("X3D XML", "X3D classic", "VRML97")."""
+
     skeleton: str
     skeleton_element: Element
     joints: list
     motions: list
     notes: list
+    syntax: str = "X3D XML"
 
 
-def _rotation(text: str | None) -> np.ndarray:
-    """An SFRotation (x y z angle) as a 3 × 3 matrix (identity for a zero axis)."""
-    v = _floats(text, [0, 0, 1, 0])
+def _rotation(e: Element, name: str) -> np.ndarray:
+    """An SFRotation field (x y z angle) as a 3 × 3 matrix (identity for a zero axis)."""
+    v = _floats(e, name, [0, 0, 1, 0], 4)
     return axis_angle_matrices(v[None, :4])[0]
 
 
@@ -244,13 +212,13 @@ class _Reader:
 
     def plan(self) -> Plan:
         h = self.humanoid()
-        scale = _floats(h.attrs.get("scale"), [1, 1, 1])
+        scale = _floats(h, "scale", [1, 1, 1], 3)
         if np.ptp(scale) > 1e-12 * max(1.0, abs(scale).max()):
             self.notes.append(f"the humanoid's scale {h.attrs.get('scale')} is not uniform: its x value is used")
         self.s = float(scale[0])
-        self.RH = _rotation(h.attrs.get("rotation"))
-        self.tH = _floats(h.attrs.get("translation"), [0, 0, 0])
-        cH = _floats(h.attrs.get("center"), [0, 0, 0])
+        self.RH = _rotation(h, "rotation")
+        self.tH = _floats(h, "translation", [0, 0, 0], 3)
+        cH = _floats(h, "center", [0, 0, 0], 3)
         self.tH = self.tH + cH - self.s * (self.RH @ cH)  # T(t)·T(c)·R·S·T(−c) as one affine map
         roots = [self.resolve(c) for c in h.children if c.tag == "HAnimJoint" and c.attrs.get("containerField") == "skeleton"]
         if not roots:
@@ -285,11 +253,11 @@ class _Reader:
 
     def _walk(self, e: Element, parent: int, A: np.ndarray, b: np.ndarray, Fp: np.ndarray, Rfp: np.ndarray, joints: list):
         a = e.attrs
-        c = _floats(a.get("center"), [0, 0, 0])
-        t = _floats(a.get("translation"), [0, 0, 0])
-        R = _rotation(a.get("rotation"))
-        L = _rotation(a.get("limitOrientation"))
-        if not np.allclose(_floats(a.get("scale"), [1, 1, 1]), 1.0):
+        c = _floats(e, "center", [0, 0, 0], 3)
+        t = _floats(e, "translation", [0, 0, 0], 3)
+        R = _rotation(e, "rotation")
+        L = _rotation(e, "limitOrientation")
+        if not np.allclose(_floats(e, "scale", [1, 1, 1], 3), 1.0):
             self.skip("joint scale", str(a.get("name")))
         # this joint's local map x -> t + c + R (x − c); world: A (that) + b
         Aj = A @ R
@@ -301,7 +269,7 @@ class _Reader:
         at = Fp.T @ (p - p_parent)
         orient = Fp.T @ F
         name, original = self.vh_name("joint", a.get("name"), a.get("DEF") or f"joint{len(joints)}", e)
-        lo, hi = _floats(a.get("llimit"), []), _floats(a.get("ulimit"), [])
+        lo, hi = _floats(e, "llimit", []), _floats(e, "ulimit", [])
         limits = (lo, hi) if len(lo) == 3 and len(hi) == 3 else None
         if (len(lo) or len(hi)) and limits is None:
             self.notes.append(f"joint {name}: llimit/ulimit need three values each; its limits are not imported")
@@ -323,11 +291,11 @@ class _Reader:
         a = e.attrs
         name, original = self.vh_name("segment", a.get("name"), a.get("DEF") or f"{j.name}_segment", e)
         seg = {"name": name, "original": original, "element": e, "sites": [], "mass": None, "com": None}
-        mass = _floats(a.get("mass"), [0])
+        mass = _floats(e, "mass", [0], 1)
         if mass.size and mass[0] > 0:
             seg["mass"] = float(mass[0])
             if a.get("centerOfMass"):
-                seg["com"] = j.F.T @ (j.A @ _floats(a.get("centerOfMass"), [0, 0, 0]) + j.b - j.world)
+                seg["com"] = j.F.T @ (j.A @ _floats(e, "centerOfMass", [0, 0, 0], 3) + j.b - j.world)
             if a.get("momentsOfInertia"):
                 self.skip("momentsOfInertia (a vhdsl segment has one radius of gyration)", name)
         for child in e.children:
@@ -345,7 +313,7 @@ class _Reader:
     def _site(self, e: Element, j: Joint) -> dict:
         a = e.attrs
         name, original = self.vh_name("site", a.get("name"), a.get("DEF") or f"{j.name}_site", e)
-        world = j.A @ _floats(a.get("translation"), [0, 0, 0]) + j.b
+        world = j.A @ _floats(e, "translation", [0, 0, 0], 3) + j.b
         return {"name": name, "original": original, "element": e, "at": j.F.T @ (world - j.world)}
 
     # ------------------------------------------------------------------ DOFs and motions
@@ -379,17 +347,24 @@ class _Reader:
                     if kind != field_:
                         continue
                     used.add(k2)
-                    key = _floats(interp.attrs.get("key"), [])
-                    values = _floats(interp.attrs.get("keyValue"), []).reshape(-1, 4 if kind == "rotation" else 3)
-                    if len(key) == 0 or len(values) != len(key):
-                        self.notes.append(f"{interp.attrs.get('DEF')}: {len(key)} keys but {len(values)} key values; not imported")
+                    key = _floats(interp, "key", [])
+                    values = _floats(interp, "keyValue", [])
+                    width = 4 if kind == "rotation" else 3
+                    if len(key) == 0 or values.size != width * len(key):
+                        self.notes.append(f"{interp.attrs.get('DEF')}: {len(key)} keys but {values.size / width:g} key values; not imported")
+                        continue
+                    values = values.reshape(-1, width)
+                    if np.any(np.diff(key) < 0):
+                        self.notes.append(f"{interp.attrs.get('DEF')}: its keys do not increase; not imported")
                         continue
                     tracks.append((by_element[id(target)], kind, key, values))
             if not tracks:
                 continue
             stem = re.sub(r"(?i)[-_]?timer$", "", tdef or "") or tdef
             name, _ = self.vh_name("motion", stem, f"motion{len(raw)}")
-            cycle = float(_floats(timer.attrs.get("cycleInterval"), [1.0])[0])
+            cycle = float(_floats(timer, "cycleInterval", [1.0], 1)[0])
+            if cycle <= 0:
+                raise BadField(timer, "cycleInterval", "is not positive (a TimeSensor's cycle must last)")
             loop = (timer.attrs.get("loop") or "false").strip().lower() == "true"
             raw.append({"name": name, "original": tdef, "element": timer, "duration": cycle, "loop": loop, "tracks": tracks})
             for j, kind, _, _ in tracks:
@@ -479,7 +454,7 @@ class _Reader:
             else:
                 parent = plan.joints[joint.parent] if joint.parent >= 0 else None
                 A = (parent.F.T @ parent.A) if parent is not None else self.s * self.RH
-                rest = _floats(joint.element.attrs.get("translation"), [0, 0, 0])
+                rest = _floats(joint.element, "translation", [0, 0, 0], 3)
                 q = (joint.orient.T @ A @ (values - rest).T).T
                 for t, row in zip(times, q):
                     keys.setdefault(float(t), []).extend((joint.name, d, float(v)) for d, v in zip(("tx", "ty", "tz"), row))
@@ -603,7 +578,7 @@ def render(plan: Plan, path: str) -> _Text:
     out = _Text()
     keep = _has_original()
     hs = plan.skeleton_element.span(path)
-    out.add(f"// Imported by vhc from {path.replace(chr(92), '/').split('/')[-1]} (H-Anim, X3D XML); see docs/cli.md#vhc-import.", hs)
+    out.add(f"// Imported by vhc from {path.replace(chr(92), '/').split('/')[-1]} (H-Anim, {plan.syntax}); see docs/cli.md#vhc-import.", hs)
     for note in plan.notes:
         out.add(f"// not imported: {note}", hs)
     out.add("", hs)
@@ -674,13 +649,32 @@ def render(plan: Plan, path: str) -> _Text:
 # ---------------------------------------------------------------------- entry points
 
 
+def parse_scene(source: SourceFile) -> tuple[Element, str]:
+    """(the scene model of ``source``, the name of its syntax). The syntax is told by the
+    file's first bytes (``<`` XML; ``#VRML``/``#X3D`` classic), else by its suffix."""
+    from vhdsl.importers.hanim_classic import parse_classic
+    from vhdsl.importers.hanim_xml import parse_xml
+
+    head = source.data.lstrip(b"\xef\xbb\xbf \t\r\n")[:6]
+    name = source.path.lower()
+    if head.startswith(b"<") or (not head.startswith(b"#") and name.endswith(XML_SUFFIXES)):
+        return parse_xml(source), "X3D XML"
+    return parse_classic(source, suffix_vrml=name.endswith(VRML_SUFFIXES))
+
+
 def plan_of(source: SourceFile) -> tuple[Plan | None, list[Diagnostic]]:
-    """The import plan of an X3D XML file, or None and the diagnostic that stops it."""
+    """The import plan of an H-Anim file, or None and the diagnostic that stops it."""
     try:
-        reader = _Reader(source, parse_xml(source))
+        root, syntax = parse_scene(source)
+        reader = _Reader(source, root)
+        reader.notes.extend(getattr(root, "notes", []))
         plan = reader.plan()
+        plan.syntax = syntax
         reader.motions(plan)
         plan.notes = reader.summary()
+    except BadField as error:
+        e, name, why = error.args
+        return None, [diagnostic("VH637", f"the `{name}` field of this {e.tag} {why}", e.span(source.path), help=f"write `{name}` as the X3D field type says (numbers, e.g. `0 0.82 0` for a position)")]
     except X3DError as error:
         return None, [error.diagnostic]
     return plan, []
@@ -694,12 +688,12 @@ def _note(plan: Plan, source: SourceFile) -> list[Diagnostic]:
 
 
 def to_text(source: SourceFile, options=None) -> tuple[str | None, list[Diagnostic]]:
-    """The imported module as .vh text (for `vhc import`)."""
+    """The imported module as .vh text (for `vhc import`, which lays it out with the
+    formatter: :data:`CANONICAL` is False)."""
     plan, problems = plan_of(source)
     if plan is None:
         return None, problems
-    text = render(plan, source.path)
-    return text.text(), _note(plan, source)
+    return render(plan, source.path).text(), _note(plan, source)
 
 
 def read(source: SourceFile, options=None):

@@ -16,6 +16,8 @@ the search, once per folder. In ``vhc.toml`` the keys sit at the top level; in
     strict = false                   # true: warnings fail too
     exclude = [".*", "build", "dist"]  # globs not walked into (replaces the defaults)
     extend-exclude = ["generated/**"]  # globs added to them
+    extend-include = ["figures/*.x3d"] # H-Anim files a folder walk reads too (it reads
+                                     # .vh and .bvh; .x3d/.x3dv/.wrl are usually vhc's output)
     respect-gitignore = true         # skip what .gitignore ignores (default)
     import-unit = "cm"               # length unit of the .bvh files linted or used: cm, mm, m, in
     import-lenient = false           # true: a .bvh frame count off by some rows is a warning
@@ -59,7 +61,7 @@ UNSILENCEABLE = ("VH0", "VH9")
 
 KEYS = {
     "table", "target", "select", "ignore", "strict", "tolerances", "severity", "segment-kinds", "joint-kinds",
-    "exclude", "extend-exclude", "per-file-ignores", "respect-gitignore", "import-unit", "import-lenient",
+    "exclude", "extend-exclude", "extend-include", "per-file-ignores", "respect-gitignore", "import-unit", "import-lenient",
 }
 #: What a folder walk skips unless ``exclude`` says otherwise (ruff's defaults, for .vh).
 DEFAULT_EXCLUDE = [".*", "node_modules", "__pycache__", "build", "dist"]
@@ -88,6 +90,7 @@ class Config:
     table_override: str | None = None
     exclude: list[str] = field(default_factory=lambda: list(DEFAULT_EXCLUDE))
     extend_exclude: list[str] = field(default_factory=list)
+    extend_include: list[str] = field(default_factory=list)
     per_file_ignores: dict[str, list[str]] = field(default_factory=dict)
     respect_gitignore: bool = True
     #: How files read by an importer (.bvh) are read; ``vhc lint --unit/--lenient`` win.
@@ -116,6 +119,14 @@ class Config:
             if regex.fullmatch(relative):
                 return True
         return False
+
+    def includes(self, path: Path) -> bool:
+        """Whether a folder walk reads the foreign file ``path`` that it would not pick up
+        by itself (an ``.x3d``, ``.wrl``, ...): an ``extend-include`` glob matches it."""
+        from vhdsl.discovery import glob_regex
+
+        relative = _relative(path, self.root)
+        return any(glob_regex(p.strip("/"), "/" in p.strip("/")).fullmatch(relative) for p in self.extend_include)
 
     def for_file(self, path: str) -> "Config":
         """This configuration with the ``per-file-ignores`` that match ``path`` added to ``ignore``."""
@@ -254,6 +265,10 @@ class ConfigFinder:
         """For :func:`vhdsl.discovery.walk`: the exclude globs of the path's configuration."""
         return self.for_folder(path.parent).excludes(path)
 
+    def include(self, path: Path) -> bool:
+        """For :func:`vhdsl.discovery.walk`: the extend-include globs of the path's configuration."""
+        return self.for_folder(path.parent).includes(path)
+
     def respect_gitignore(self, folder: Path) -> bool:
         return self.for_folder(folder).respect_gitignore
 
@@ -312,7 +327,7 @@ def parse_config(data: dict, where: str = "configuration") -> Config:
             if not isinstance(data[key], bool):
                 raise ConfigError(f"{where}: `{key}` must be true or false")
             setattr(config, attr, data[key])
-    for key, attr in (("exclude", "exclude"), ("extend-exclude", "extend_exclude")):
+    for key, attr in (("exclude", "exclude"), ("extend-exclude", "extend_exclude"), ("extend-include", "extend_include")):
         if key in data:
             value = data[key]
             if not isinstance(value, list) or not all(isinstance(p, str) and p for p in value):

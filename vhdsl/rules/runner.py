@@ -171,7 +171,7 @@ def lint_paths(paths: list[str], config: Config | ConfigFinder, jobs: int = 1, p
     is ``stdin``: (the name to show and configure it by, its text). ``config`` is one
     Config for every file, or a ConfigFinder that gives each file its nearest one."""
     finder = config if isinstance(config, ConfigFinder) else ConfigFinder.fixed(config)
-    files, problems = collect_files(paths, skip=finder.skip, gitignore=finder.respect_gitignore)
+    files, problems = collect_files(paths, skip=finder.skip, gitignore=finder.respect_gitignore, include=finder.include)
     result = LintResult(files, list(problems))
     if STDIN in files:
         shown, text = stdin if stdin is not None else ("<stdin>", "")

@@ -105,6 +105,16 @@ class Loader:
         except OSError as error:
             self.report(cannot_read(display, error, use_span))
             return None
+        if is_foreign(path):  # its importer's bytes: a gzipped figure expanded
+            from vhdsl.importers import decode
+
+            source, problem = decode(data, display)
+            if source is not None:
+                self.sources[display] = source
+            if problem is not None:
+                self.report(problem)
+                return None
+            return source
         source, problem = decode_source(data, display)
         self.sources[display] = source
         if problem is not None:
