@@ -175,10 +175,13 @@ def test_x3d_humanoid_lists_every_joint_segment_and_site(tmp_path, compile_ok):
     assert len(humanoid.findall("HAnimSegment[@containerField='segments']")) == 17
     assert len(humanoid.findall("HAnimSite[@containerField='sites']")) == 5
     knee = next(e for e in humanoid.iter("HAnimJoint") if e.get("name") == "l_knee")
-    assert knee.get("llimit") == "0 0 0" and knee.get("ulimit") == "2.356194 0 0"
+    assert knee.get("llimit") == "0 0 0" and knee.get("ulimit") == "2.356194490192345 0 0"  # 135 deg, round-trip digits
     r_hip = next(e for e in humanoid.iter("HAnimJoint") if e.get("name") == "r_hip")
     # Mirrored: rz on -z with [-30, 45] deg becomes [-45, 30] deg about +z; ry likewise.
-    assert r_hip.get("llimit") == "-2.094395 -0.785398 -0.785398" and r_hip.get("ulimit") == "0.523599 0.785398 0.523599"
+    import math
+
+    assert [float(x) for x in r_hip.get("llimit").split()] == [math.radians(-120), math.radians(-45), math.radians(-45)]
+    assert [float(x) for x in r_hip.get("ulimit").split()] == [math.radians(30), math.radians(45), math.radians(30)]
     assert root.get("version") == "4.0" and root.find("head/component").get("name") == "HAnim"
 
 

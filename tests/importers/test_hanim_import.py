@@ -1,11 +1,12 @@
-"""H-Anim import (vhdsl/importers/hanim.py): X3D XML figures -> .vh, read back.
+"""H-Anim import (vhdsl/importers/hanim.py): X3D figures -> .vh, read back.
 
-The importer is called directly (``to_text`` / ``read``); the suffix registry and
-`vhc import` that make every command read .x3d come with issue9's importers package.
+The importer is called directly (``to_text`` / ``read``); test_hanim_classic.py tests
+the registry (`vhc import`, every command reading .x3d directly).
 
-* vhc's own X3D output of every example and fixture (4.0 and 3.3) imports to a skeleton
-  whose rest joint positions are the file's joint centres (≤ 1e-9 m) and vhc's own FK
-  to the file's precision, with the same limits and every motion;
+* vhc's own X3D output of every example and fixture (4.0 and 3.3, XML and classic)
+  imports to a skeleton whose rest joint positions are the file's joint centres and
+  vhc's own FK (≤ 1e-9 m: the rest pose is written with round-trip digits), with the
+  same limits and every motion;
 * the real files in tests/importers/data (the Web3D LOA-3 reference skeleton and the
   animated JinLOA4) import, compile back to X3D, and X_ITE puts every joint of the
   recompiled file where it puts the original's, at 7 times of each of JinLOA4's nine
@@ -54,7 +55,8 @@ def imported(path: Path, folder: Path) -> Path:
 
 
 def _own_outputs(tmp_path_factory):
-    """(source, motion, x3d path) for every example and fixture motion, 4.0 and 3.3."""
+    """(source, motion, x3d path) for every example and fixture motion, 4.0 and 3.3, in
+    X3D XML (.x3d) and the classic encoding (.x3dv)."""
     import vhdsl
     from vhdsl.cli import main
 
@@ -64,9 +66,10 @@ def _own_outputs(tmp_path_factory):
         model = vhdsl.load(path)
         for motion in [n for n in model.motion_names if n in model.program.local_motions]:
             for version in ("4.0", "3.3"):
-                target = folder / f"{path.stem}-{motion}-{version}.x3d"
-                assert main(["compile", str(path), "-o", str(target), "--motion", motion, "--x3d-version", version]) == 0
-                out.append((path, motion, target))
+                for suffix in (".x3d", ".x3dv"):
+                    target = folder / f"{path.stem}-{motion}-{version}{suffix}"
+                    assert main(["compile", str(path), "-o", str(target), "--motion", motion, "--x3d-version", version]) == 0
+                    out.append((path, motion, target))
     return out
 
 
@@ -84,21 +87,22 @@ def test_own_output_imports_to_the_same_skeleton_and_limits(own):
         imported = vhdsl.load(vh)
         sk, ik = original.skeleton, imported.skeleton()
         assert ik.joint_names == sk.joint_names, x3d  # vhc's names come back (vhdsl_name metadata)
-        centres = {e.get("DEF"): np.array(e.get("center").split(), dtype=float) for e in ET.parse(x3d).getroot().iter("HAnimJoint") if e.get("center")}
         rest = ik.rest_pose().positions[0]
-        for name, position in zip(ik.joint_names, rest):
-            assert np.abs(position - centres[f"hanim_{name}"]).max() <= 1e-9, (x3d, name)
-        precision = 5e-7 * max(sk.height, 1.0) * 4  # the file's centres and limitOrientations are rounded
-        assert np.abs(rest - sk.rest_pose().positions[0]).max() <= precision, x3d
+        if x3d.suffix == ".x3d":
+            centres = {e.get("DEF"): np.array(e.get("center").split(), dtype=float) for e in ET.parse(x3d).getroot().iter("HAnimJoint") if e.get("center")}
+            for name, position in zip(ik.joint_names, rest):
+                assert np.abs(position - centres[f"hanim_{name}"]).max() <= 1e-9, (x3d, name)
+        # the rest pose is written with round-trip digits: vhc's own FK comes back
+        assert np.abs(rest - sk.rest_pose().positions[0]).max() <= 1e-9, x3d
         for joint in ik.joints:
-            mine = sorted((round(float(lo), 6), round(float(hi), 6)) for d in joint.dofs for lo, hi in [tuple(ik.dof_limits[d])] if ik.dof_kind[d] == "rotation" and np.isfinite(lo))
+            mine = sorted((round(float(lo), 12), round(float(hi), 12)) for d in joint.dofs for lo, hi in [tuple(ik.dof_limits[d])] if ik.dof_kind[d] == "rotation" and np.isfinite(lo))
             dofs = [d for d in sk.joints[sk.joint_index(joint.name)].dofs if sk.dof_kind[d] == "rotation"]
             theirs = []
             if any(np.isfinite(sk.dof_limits[d][0]) or np.isfinite(sk.dof_limits[d][1]) for d in dofs):
                 for d in dofs:  # an unlimited DOF beside limited ones is written as ±π; a negated axis flips
                     lo, hi = (float(x) if np.isfinite(x) else float(np.sign(x)) * np.pi for x in sk.dof_limits[d])
                     lo, hi = (lo, hi) if np.asarray(sk.dof_axis[d]).sum() > 0 else (-hi, -lo)
-                    theirs.append((round(lo, 6), round(hi, 6)))
+                    theirs.append((round(lo, 12), round(hi, 12)))
             assert mine == sorted(theirs), (x3d, joint.name, mine, theirs)
         assert [m for m in imported.motion_names] == [motion]
 

@@ -30,7 +30,12 @@ fastest pure-Python formatting measured (``"%f " * n % tuple``), 12 MB/s for
   ≤ 5e-7 rad, ≤ 5e-7·H of error at the end of a lever as long as the body;
 * interpolator keys (cycle fractions): :data:`KEY_DECIMALS` = 8;
 * masses, centres of mass and moments of inertia: :func:`general`, 6 significant
-  digits (their size varies too much for a fixed number of decimals).
+  digits (their size varies too much for a fixed number of decimals);
+* the static rest pose of an X3D or VRML skeleton (joint centres and offsets, rest
+  rotations and limit orientations, limits, sites, centres of mass): :func:`shortest`,
+  the shortest text that reads back as the same double (Python's ``repr``), so that a
+  figure read back (``vhc import``) has vhc's FK to the last bit, not to 1 µm. A
+  skeleton has a few hundred of them: not a hot path.
 """
 
 from __future__ import annotations
@@ -47,6 +52,19 @@ CHUNK = 1 << 15  # values per pass: the byte matrix and masks stay in cache (mea
 
 _LUT4 = np.frombuffer("".join(f"{i:04d}" for i in range(10000)).encode("ascii"), dtype=np.uint32).copy()
 _P10 = 10 ** np.arange(19, dtype=np.int64)
+
+
+def shortest(values, sep: str = " ") -> str:
+    """Each value as the shortest decimal text that reads back as the same double
+    (``repr``: ``0.1`` -> ``0.1``, ``1/3`` -> ``0.3333333333333333``), without a
+    trailing ``.0`` and never ``-0``; deterministic (IEEE round-trip)."""
+    out = []
+    for v in np.asarray(values, dtype=float).ravel():
+        if not math.isfinite(v):
+            raise ValueError(f"cannot write {v} as a number")
+        text = "0" if v == 0.0 else repr(float(v))
+        out.append(text[:-2] if text.endswith(".0") else text)
+    return sep.join(out)
 
 
 def length_decimals(height: float) -> int:

@@ -310,6 +310,16 @@ class Format:
     def rotation(self, matrix) -> str:
         return Markup(numbers.fixed(axis_angle(np.asarray(matrix)[None])[0], numbers.ANGLE_DECIMALS))
 
+    @staticmethod
+    def exact_vec(v) -> str:
+        """A static rest-pose vector (a centre, offset, site): shortest round-trip text."""
+        return Markup(numbers.shortest(v))
+
+    @staticmethod
+    def exact_rotation(matrix) -> str:
+        """A static rest rotation or limit orientation: its axis–angle, shortest round-trip text."""
+        return Markup(numbers.shortest(axis_angle(np.asarray(matrix)[None])[0]))
+
     def rotations(self, matrices, **kw) -> str:
         return Markup(numbers.fixed(axis_angle(matrices), numbers.ANGLE_DECIMALS, group=4, **kw))
 

@@ -50,7 +50,7 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
                     "rotation": fmt.rotation(bone_rotation(s.direction)),
                     "scale": fmt.vec(bone_scale(s.length, options.bone)),
                     "sites": [
-                        {"name": site.name + _original(site.original), "where": where.where(site.span), "translation": fmt.vec(site.offset)}
+                        {"name": site.name + _original(site.original), "where": where.where(site.span), "translation": fmt.exact_vec(site.offset)}
                         for site in world.sites_of.get(s.name, [])
                     ],
                 }
@@ -60,8 +60,8 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             "def": j.name,
             "where": where.where(j.span),
             "pad": "    " * depth,
-            "translation": fmt.vec(j.offset),
-            "rotation": fmt.rotation(j.rest_rotation),
+            "translation": fmt.exact_vec(j.offset),
+            "rotation": fmt.exact_rotation(j.rest_rotation),
             "segments": segs,
             "close": False,
         }

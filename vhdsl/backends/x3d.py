@@ -145,9 +145,9 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
         if limits is not None:
             turned = not np.allclose(Qj, np.eye(3), atol=1e-12)
             limit_ctx = {
-                "lower": numbers.fixed(limits[0], numbers.ANGLE_DECIMALS),
-                "upper": numbers.fixed(limits[1], numbers.ANGLE_DECIMALS),
-                "orientation": fmt.rotation(Qj) if turned else None,
+                "lower": numbers.shortest(limits[0]),
+                "upper": numbers.shortest(limits[1]),
+                "orientation": fmt.exact_rotation(Qj) if turned else None,
             }
         segs = []
         for s in world.segments_of.get(index, []):
@@ -169,7 +169,7 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             }
             if s.mass > 0:
                 seg["mass"] = numbers.general([s.mass])
-                seg["com"] = fmt.vec(Qj @ s.com + cj)
+                seg["com"] = fmt.exact_vec(Qj @ s.com + cj)
                 seg["inertia"] = numbers.inertia(Qj @ s.inertia @ Qj.T)
             for site in world.sites_of.get(s.name, []):
                 order["sites"].append(names.hanim(site.name))
@@ -178,7 +178,7 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
                         "name": site.name,
                         "def": names.hanim(site.name),
                         "where": where.where(site.span),
-                        "translation": fmt.vec(Qj @ site.offset + cj),
+                        "translation": fmt.exact_vec(Qj @ site.offset + cj),
                         "original": site.original,
                     }
                 )
@@ -192,7 +192,7 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             "where": where.where(j.span),
             "pad": "      " + "  " * depth,
             "cpad": "    " + "    " * depth,
-            "center": fmt.vec(cj),
+            "center": fmt.exact_vec(cj),
             "limits": limit_ctx,
             "segments": segs,
             "container": "skeleton" if depth == 0 else None,

@@ -405,7 +405,9 @@ class _Reader:
             representable = representable or perm
             limits = [bounds[ZXY.index(d)] for d in perm]
             inside = _within_limits(angles, limits)
-            if all(((inside[:, k] >= l - 1e-9) & (inside[:, k] <= h + 1e-9)).all() for k, (l, h) in enumerate(limits)):
+            # inside to the file's rounding (key values and limits may be written with
+            # different digits: a key at its limit is not outside it)
+            if all(((inside[:, k] >= l - LOCKED) & (inside[:, k] <= h + LOCKED)).all() for k, (l, h) in enumerate(limits)):
                 return tuple(perm)
         if representable is None:
             self.notes.append(f"joint {j.name}: the motions turn it about an axis its limits lock (llimit = ulimit = 0); that part of its rotation is dropped")
@@ -448,7 +450,9 @@ class _Reader:
                 names = list(joint.order)
                 angles = self._angles(D, names)[0] if names else np.zeros((len(D), 0))
                 if joint.limits is not None and names:
-                    angles = _within_limits(angles, [(lo, hi) for d, lo, hi in joint.dofs if d.startswith("r")])
+                    bounds = [(lo, hi) for d, lo, hi in joint.dofs if d.startswith("r")]
+                    # a key at its limit, past it by the file's rounding, is at the limit
+                    angles = np.clip(_within_limits(angles, bounds), [lo for lo, _ in bounds], [hi for _, hi in bounds])
                 for t, row in zip(times, angles):
                     keys.setdefault(float(t), []).extend((joint.name, d, float(row[k])) for k, d in enumerate(names))
             else:
