@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import gzip
+import re
 import subprocess
 
 import numpy as np
@@ -245,3 +246,64 @@ def test_a_big_number_list_is_read_whole(tmp_path):
     path.write_bytes(f"{head} skinCoord Coordinate {{ point [ {points} 1.5x ] }} }}\n".encode())
     plan, diagnostics = hanim.plan_of(source_of(path))
     assert plan is None and diagnostics[0].code == "VH634"
+
+
+def test_hanim_motion_comes_back_as_a_dense_motion(tmp_path):
+    """vhc's own `--animation hanim-motion` output of every example and fixture motion
+    (XML and classic): one dense motion at 1 / frameDuration whose every frame puts the
+    joints where vhc's FK of the original does (to the file's 6 decimals: ≤ 1e-6·H), and
+    a free joint's columns are the file's own numbers, character for character."""
+    import re
+
+    import vhdsl
+    from tests.backends.conftest import FIXTURES
+    from tests.conftest import example_files
+
+    checked = 0
+    for path in example_files() + sorted(FIXTURES.glob("*.vh")):
+        model = vhdsl.load(path)
+        for name in [n for n in model.motion_names if n in model.program.local_motions]:
+            for suffix in (".x3d", ".x3dv"):
+                x3d = tmp_path / f"{path.stem}-{name}{suffix}"
+                assert vhc("compile", path, "-o", x3d, "--motion", name, "--animation", "hanim-motion").returncode == 0
+                text = import_cli(x3d, tmp_path, f"{path.stem}-{name}{suffix}.vh").read_text(encoding="utf-8")
+                assert "frames {|" in text and "HAnimMotion" not in text.split("skeleton")[0]
+                original, back = model.motion(name), vhdsl.load(tmp_path / f"{path.stem}-{name}{suffix}.vh").motion(name)
+                data = x3d.read_text(encoding="utf-8")
+                frame = float(re.search(r"frameDuration[=' ]+([0-9.e-]+)", data).group(1))
+                frames = round(back.duration / frame) + 1
+                assert abs(back.duration - (frames - 1) * frame) < 1e-9 and back.loop == original.loop
+                # frame i: i·duration/M in the original (what was written), i·frameDuration
+                # in the file (frameDuration has 12 decimals: a motion that jumps at a
+                # frame time must be sampled on the same side of the jump)
+                step = original.duration / (frames - 1) if frames > 1 else 0.0
+                a = original.skeleton.forward(original.sample(times=np.arange(frames) * step).values).positions
+                b = back.skeleton.forward(back.sample(times=np.arange(frames) * frame).values).positions
+                assert np.abs(a - b).max() <= 1e-6 * original.skeleton.height, (x3d.name, np.abs(a - b).max())
+                checked += 1
+    assert checked >= 10
+    values = re.search(r"values='([^']*)'", (tmp_path / "walk-walk.x3d").read_text(encoding="utf-8")).group(1).split()
+    table = (tmp_path / "walk-walk.x3d.vh").read_text(encoding="utf-8").split("frames {|")[1].split("|}")[0].split()
+    assert values[3:6] == table[3:6]  # humanoid_root's Z X Y rotation of frame 0, as written
+
+
+def test_hanim_motion_fields_that_do_not_make_a_table_are_noted(tmp_path):
+    from vhdsl.importers import hanim
+
+    head = "<X3D version='4.0'><Scene><HAnimHumanoid name='h'><HAnimJoint DEF='r' name='r' containerField='skeleton'/>"
+    cases = {
+        "values='1 2 3 4'": "not whole frames",
+        "values='1 2 3 4 5 6' channels='3 Zrotation Xrotation Spin'": "is not a count",
+        "values='1 2 3' joints='nobody'": "not in the skeleton",
+    }
+    for fields, message in cases.items():
+        base = "joints='r' channels='3 Zrotation Xrotation Yrotation' frameDuration='0.1'"
+        given = dict(re.findall(r"(\w+)='([^']*)'", base)) | dict(re.findall(r"(\w+)='([^']*)'", fields))
+        attrs = " ".join(f"{k}='{v}'" for k, v in given.items())
+        path = tmp_path / "m.x3d"
+        path.write_text(f"{head}<HAnimMotion containerField='motions' name='m' {attrs}/></HAnimHumanoid></Scene></X3D>", encoding="utf-8")
+        tree, diagnostics = hanim.read(source_of(path))
+        assert tree is not None and any(message in d.message for d in diagnostics), (fields, [d.message for d in diagnostics])
+    path.write_text(f"{head}<HAnimMotion containerField='motions' joints='r' channels='1 Xrotation' values='1 2' frameDuration='-1'/></HAnimHumanoid></Scene></X3D>", encoding="utf-8")
+    tree, diagnostics = hanim.read(source_of(path))
+    assert tree is None and diagnostics[0].code == "VH637"

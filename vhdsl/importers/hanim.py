@@ -142,6 +142,7 @@ class _Reader:
         self.notes: list[str] = []
         self.skipped: dict[str, list[str]] = {}  # what was not imported -> whose
         self.used_names: set[str] = set()
+        self.hanim_motions: list[Element] = []
 
     def skip(self, what: str, whose: str):
         """Remember that ``what`` of ``whose`` is not imported (one note line per what)."""
@@ -228,7 +229,7 @@ class _Reader:
         for c in h.children:
             where = c.attrs.get("containerField", "children")
             if c.tag == "HAnimMotion":
-                self.skip("HAnimMotion nodes (not read yet: only TimeSensor + interpolator motions are)", c.attrs.get("name") or c.attrs.get("DEF") or "-")
+                self.hanim_motions.append(self.resolve(c))
             elif where not in ("skeleton", "joints", "segments", "sites") and not c.tag.startswith("Metadata"):
                 self.skip(f"the humanoid's `{where}` field", c.tag)
         self._outside(self.root, h)
@@ -373,16 +374,125 @@ class _Reader:
         left = len(routes) - len(used)
         if left:
             self.notes.append(f"{left} ROUTE(s) that do not run a TimeSensor into an interpolator into an HAnimJoint are not imported (sensors, scripts, viewpoints, ...)")
+        dense = [d for d in (self._hanim_motion(plan, e, len(raw) + k) for k, e in enumerate(self.hanim_motions)) if d is not None]
         turns: dict[int, list] = {}
         for m in raw:
             for j, kind, _, values in m["tracks"]:
                 if kind == "rotation":
                     joint = plan.joints[j]
                     turns.setdefault(j, []).append(joint.L.T @ joint.R.T @ axis_angle_matrices(values) @ joint.L)
+        for m in dense:
+            for j, track in m["joints"].items():
+                if track["rotation"] is not None:
+                    joint = plan.joints[j]
+                    turns.setdefault(j, []).append(joint.L.T @ joint.R.T @ track["rotation"] @ joint.L)
+                if track["position"] is not None:
+                    plan.joints[j].translated = True
         for i, j in enumerate(plan.joints):
             j.order = self._order(j, np.concatenate(turns[i]) if i in turns else np.zeros((0, 3, 3)))
             j.dofs = self._dofs(j)
-        plan.motions = [self._motion(plan, m) for m in raw]
+        plan.motions = [self._motion(plan, m) for m in raw] + [self._dense(plan, m) for m in dense]
+
+    def _hanim_motion(self, plan: Plan, e: Element, index: int) -> dict | None:
+        """An HAnimMotion's frames per joint: {joint index: {"rotation": (N, 3, 3) |
+        None, "position": (N, 3) | None, "channels": [...], "columns": slice}}, or None
+        (with a note) when its fields do not describe a table."""
+        a = e.attrs
+        label = a.get("name") or a.get("DEF") or f"HAnimMotion {index}"
+        by_name = {}
+        for i, j in enumerate(plan.joints):
+            for key in (j.element.attrs.get("name"), j.element.attrs.get("DEF"), j.name):
+                if key:
+                    by_name.setdefault(key, i)
+        joints = (a.get("joints") or "").replace('"', " ").split()
+        words = (a.get("channels") or "").replace('"', " ").split()
+        layout, k, column = [], 0, 0
+        while k < len(words):
+            if not words[k].isdigit():
+                self.notes.append(f"HAnimMotion {label}: its channels do not read as `COUNT NAME ...` per joint; not imported")
+                return None
+            n = int(words[k])
+            names = words[k + 1 : k + 1 + n]
+            if len(names) != n or any(c not in CHANNELS for c in names):
+                self.notes.append(f"HAnimMotion {label}: channel list `{' '.join(words[k:k + 1 + n])}` is not a count followed by that many of {', '.join(CHANNELS)}; not imported")
+                return None
+            layout.append((names, column))
+            column += n
+            k += 1 + n
+        if len(layout) != len(joints) or not joints:
+            self.notes.append(f"HAnimMotion {label}: {len(joints)} joints but {len(layout)} channel groups; not imported")
+            return None
+        text = a.get("values") or ""
+        tokens = text.replace(",", " ").split()
+        values = _floats(e, "values", [])
+        if column == 0 or values.size == 0 or values.size % column:
+            self.notes.append(f"HAnimMotion {label}: {values.size} values are not whole frames of {column} channels; not imported")
+            return None
+        frames = values.reshape(-1, column)
+        duration = float(_floats(e, "frameDuration", [0.1], 1)[0])
+        if duration <= 0:
+            raise BadField(e, "frameDuration", "is not positive (the time from one frame to the next)")
+        for field_, default in (("frameIncrement", "1"), ("startFrame", "0"), ("endFrame", None)):
+            if a.get(field_) not in (None, default) and not (field_ == "endFrame" and a.get(field_).strip() in ("-1", "0", str(len(frames) - 1))):
+                self.notes.append(f"HAnimMotion {label}: its {field_} ({a.get(field_)}) is not honoured; every frame is imported")
+        out = {}
+        for name, (channels, start) in zip(joints, layout):
+            if name not in by_name:
+                self.notes.append(f"HAnimMotion {label}: joint `{name}` is not in the skeleton; its channels are not imported")
+                continue
+            j = by_name[name]
+            rotation = position = None
+            turns = [(c, start + m) for m, c in enumerate(channels) if c.endswith("rotation")]
+            moves = [(c, start + m) for m, c in enumerate(channels) if c.endswith("position")]
+            if turns:
+                rotation = np.broadcast_to(np.eye(3), (len(frames), 3, 3)).copy()
+                for c, col in turns:  # composed in the listed order: R = R1 · R2 · R3
+                    rotation = rotation @ _axis_turns(CHANNELS[c], np.radians(frames[:, col]))
+            if moves:
+                position = np.zeros((len(frames), 3))
+                given = _floats(plan.joints[j].element, "translation", [0, 0, 0], 3)
+                position[:] = given
+                for c, col in moves:
+                    position[:, CHANNELS[c]] = frames[:, col]
+            out[j] = {"rotation": rotation, "position": position, "channels": channels, "turns": turns, "tokens": (tokens, column)}
+        if not out:
+            return None
+        name, _ = self.vh_name("motion", label, f"motion{index}")
+        loop = (a.get("loop") or "false").strip().lower() == "true"
+        return {"name": name, "element": e, "frame_duration": duration, "frames": len(frames), "loop": loop, "joints": out}
+
+    def _dense(self, plan: Plan, m: dict) -> dict:
+        """The dense motion's columns: [(joint, dof, unit, texts (N,))], each joint's
+        channels either the file's own numbers (a free joint at rest rotation identity
+        whose channels are its DOFs in order) or the DOF values that give the same
+        composed rotation / position exactly (shortest round-trip text)."""
+        columns = []
+        for j, track in m["joints"].items():
+            joint = plan.joints[j]
+            tokens, width = track["tokens"]
+            if track["position"] is not None:
+                parent = plan.joints[joint.parent] if joint.parent >= 0 else None
+                A = (parent.F.T @ parent.A) if parent is not None else self.s * self.RH
+                rest = _floats(joint.element, "translation", [0, 0, 0], 3)
+                q = (joint.orient.T @ A @ (track["position"] - rest).T).T
+                for k, d in enumerate(("tx", "ty", "tz")):
+                    columns.append((joint.name, d, "m", _texts(q[:, k])))
+            if track["rotation"] is None or not joint.order:
+                continue
+            own = [("r" + c[0].lower()) for c, _ in track["turns"]]
+            plain = np.allclose(joint.L, np.eye(3), atol=0) and np.allclose(joint.R, np.eye(3), atol=0)
+            if joint.limits is None and plain and tuple(own) == tuple(joint.order):
+                for (c, col), d in zip(track["turns"], own):
+                    columns.append((joint.name, d, "deg", tokens[col::width]))
+                continue
+            D = joint.L.T @ joint.R.T @ track["rotation"] @ joint.L
+            angles = self._angles(D, list(joint.order))[0]
+            if joint.limits is not None:
+                bounds = [(lo, hi) for d, lo, hi in joint.dofs if d.startswith("r")]
+                angles = np.clip(_within_limits(angles, bounds), [lo for lo, _ in bounds], [hi for _, hi in bounds])
+            for k, d in enumerate(joint.order):
+                columns.append((joint.name, d, "rad", _texts(angles[:, k])))
+        return {**m, "columns": columns}
 
     def _order(self, j: Joint, turns: np.ndarray) -> tuple[str, ...]:
         """The rotation DOFs of ``j``, in order: rz, rx, ry for a free joint; for a
@@ -471,6 +581,23 @@ class _Reader:
 
 
 WRAP = 1e-6  # of the cycle: where a loop that jumps at its wrap turns back instead
+#: HAnimMotion channel names -> the axis (0, 1, 2) they turn about or move along
+CHANNELS = {"Xrotation": 0, "Yrotation": 1, "Zrotation": 2, "Xposition": 0, "Yposition": 1, "Zposition": 2}
+
+
+def _axis_turns(axis: int, angles: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) rotations by ``angles`` (rad) about coordinate axis ``axis``."""
+    c, s = np.cos(angles), np.sin(angles)
+    out = np.zeros((len(angles), 3, 3))
+    i, k = (axis + 1) % 3, (axis + 2) % 3
+    out[:, axis, axis] = 1.0
+    out[:, i, i], out[:, i, k], out[:, k, i], out[:, k, k] = c, -s, s, c
+    return out
+
+
+def _texts(values: np.ndarray) -> list:
+    """Each value as its shortest round-trip text (``repr``): reads back as the same double."""
+    return list(map(repr, (np.asarray(values, dtype=float) + 0.0).tolist()))  # + 0.0: no -0.0
 
 
 def _within_limits(angles: np.ndarray, limits: list) -> np.ndarray:
@@ -637,6 +764,9 @@ def render(plan: Plan, path: str) -> _Text:
         out.add("    }", js)
     out.add("}", hs)
     for m in plan.motions:
+        if "columns" in m:
+            _render_dense(out, m, plan, path)
+            continue
         ms = m["element"].span(path)
         out.add("", ms)
         out.add(f"motion {m['name']} of {plan.skeleton} {{", ms)
@@ -648,6 +778,23 @@ def render(plan: Plan, path: str) -> _Text:
             out.add(f"    key {_num(t)} s {{ {body} }}", ms)
         out.add("}", ms)
     return out
+
+
+def _render_dense(out: _Text, m: dict, plan: Plan, path: str) -> None:
+    """An HAnimMotion as a dense motion: rate 1 / frameDuration, the browser's slerp
+    between frames, one column per channel."""
+    ms = m["element"].span(path)
+    out.add("", ms)
+    out.add(f"motion {m['name']} of {plan.skeleton} {{", ms)
+    out.add(f"    rate 1 / {repr(m['frame_duration'])} s", ms)
+    out.add("    loop" if m["loop"] else "    once", ms)
+    out.add("    interpolate slerp", ms)
+    out.add("    channels " + ", ".join(f"{j}.{d} {unit}" for j, d, unit, _ in m["columns"]), ms)
+    out.add("    frames {|", ms)
+    for row in zip(*(texts for _, _, _, texts in m["columns"])):
+        out.add("        " + " ".join(row), ms)
+    out.add("    |}", ms)
+    out.add("}", ms)
 
 
 # ---------------------------------------------------------------------- entry points
