@@ -307,3 +307,29 @@ def test_hanim_motion_fields_that_do_not_make_a_table_are_noted(tmp_path):
     path.write_text(f"{head}<HAnimMotion containerField='motions' joints='r' channels='1 Xrotation' values='1 2' frameDuration='-1'/></HAnimHumanoid></Scene></X3D>", encoding="utf-8")
     tree, diagnostics = hanim.read(source_of(path))
     assert tree is None and diagnostics[0].code == "VH637"
+
+
+def test_a_real_vrml97_h_anim_1_1_robot(tmp_path):
+    """choreonoid's SR1.wrl (tests/importers/data/SOURCES.md): Humanoid/Joint/Segment
+    PROTOs, joints placed by `translation` and named by DEF only, sensors among them.
+    Its 30 joints come in, where the file's translations put them (Z up), and the module
+    compiles back to X3D."""
+    import vhdsl
+    from tests.importers.test_hanim_import import DATA
+
+    path = DATA / "SR1.wrl"
+    text = import_cli(path, tmp_path, "SR1.vh").read_text(encoding="utf-8")
+    assert text.startswith("// Imported by vhc from SR1.wrl (H-Anim, VRML97)")
+    skeleton = vhdsl.load(path).skeleton()
+    assert len(skeleton.joint_names) == 30 and skeleton.joint_names[:4] == ["WAIST", "WAIST_P", "WAIST_R", "CHEST"]
+    rest = dict(zip(skeleton.joint_names, skeleton.rest_pose().positions[0]))
+    assert np.allclose(rest["WAIST"], [0, 0, 0.7135], atol=1e-12)
+    assert np.allclose(rest["CHEST"], [0, 0, 0.7135 + 0.176 + 0.35], atol=1e-12)
+    assert np.allclose(rest["LARM_SHOULDER_P"], [0, 0.21, 0.7135 + 0.176 + 0.35], atol=1e-12)
+    assert "mass 27 kg" in text
+    back = tmp_path / "SR1.x3d"
+    result = vhc("compile", tmp_path / "SR1.vh", "-o", back)
+    assert result.returncode == 0, result.stderr
+    again = vhdsl.load(back).skeleton()
+    assert again.joint_names == skeleton.joint_names
+    assert np.abs(again.rest_pose().positions - skeleton.rest_pose().positions).max() <= 1e-9

@@ -129,14 +129,21 @@ def test_own_motions_come_back(own):
 def real(tmp_path_factory):
     """The test-data files imported (`vhc import`) and compiled back, one X3D per
     JinLOA4 animation, plus the originals with only that animation's TimeSensor on."""
+    import subprocess
+
     folder = tmp_path_factory.mktemp("real")
     out = {}
     for path in (LOA3, JIN):
         out[path.stem] = imported(path, folder)
+    # independent classic-encoding input: Castle's converter, imported and compiled back too
+    classic = folder / "JinLOA4.x3dv"
+    with open(classic, "wb") as handle:
+        subprocess.run(["tovrmlx3d", "--encoding", "classic", str(JIN)], stdout=handle, stderr=subprocess.DEVNULL, check=True, timeout=300)
+    out["JinLOA4-classic"] = imported(classic, folder)
     text = JIN.read_text(encoding="utf-8")
     timers = re.findall(r"<TimeSensor DEF='([^']+)' cycleInterval='([^']+)'", text)
     assert len(timers) == 9
-    pairs = []
+    pairs, extra = [], []
     for timer, cycle in timers:
         alone = folder / f"JinLOA4-{timer}.x3d"
         alone.write_text(re.sub(r"<TimeSensor DEF='(?!%s')" % re.escape(timer), "<TimeSensor enabled='false' DEF='", text), encoding="utf-8")
@@ -146,15 +153,22 @@ def real(tmp_path_factory):
         assert result.returncode == 0, result.stderr
         times = [round(float(cycle) * f, 6) for f in (0.05, 0.21, 0.37, 0.52, 0.68, 0.83, 0.97)]
         pairs.append((alone, back, times))
+        from_classic = folder / f"JinLOA4-{motion}-classic-back.x3d"
+        result = vhc("compile", out["JinLOA4-classic"], "-o", from_classic, "--motion", motion)
+        assert result.returncode == 0, result.stderr
+        extra.append((len(pairs) - 1, from_classic, times))
     loa3 = folder / "LOA3-back.x3d"
     assert vhc("compile", out[LOA3.stem], "-o", loa3).returncode == 0
     pairs.append((LOA3, loa3, [0.0]))
-    results = harness.xite_sample([(p, t) for a, b, t in pairs for p in (a, b)])
-    return out, pairs, results
+    results = harness.xite_sample([(p, t) for a, b, t in pairs for p in (a, b)] + [(p, t) for _, p, t in extra])
+    # each recompile of the classic import is compared with the original it comes from
+    classic_results = {k: results[2 * len(pairs) + n] for n, (k, _, _) in enumerate(extra)}
+    return out, pairs, results[: 2 * len(pairs)] + [classic_results]
 
 
 def test_real_files_import_and_compile_back(real):
     out, pairs, results = real
+    results = results[:-1]
     for a, b, _ in pairs:
         for result in (results[2 * pairs.index((a, b, _))], results[2 * pairs.index((a, b, _)) + 1]):
             assert result["loaded"], result["error"]
@@ -166,23 +180,29 @@ def test_real_files_import_and_compile_back(real):
 def test_xite_agrees_on_the_original_and_the_recompiled_figure(real):
     """Every joint of the imported skeleton, read back by X_ITE from the original file
     (its own names: LOA-3's are 2006 names) and from the recompiled one (2.0 names), at
-    every sample time of every animation: ≤ 1e-4·H apart (measured ≤ 1.3e-6·H)."""
+    every sample time of every animation: ≤ 1e-4·H apart (measured ≤ 1.3e-6·H). Also
+    for JinLOA4 converted to the classic encoding by tovrmlx3d, imported from that
+    .x3dv and compiled back."""
     import vhdsl
     from vhdsl import hanim
 
     out, pairs, results = real
+    classic = results[-1]
+    assert len(classic) == 9
     for k, (a, b, times) in enumerate(pairs):
         old_names = a.name.startswith("HAnimSpecification")
         skeleton = vhdsl.load(out[LOA3.stem if old_names else "JinLOA4"]).skeleton()
-        original, back = results[2 * k], results[2 * k + 1]
-        worst = 0.0
-        for fa, fb in zip(original["frames"], back["frames"]):
-            file_names = {(hanim.name_2_0("joint", n) or n) if old_names else n: n for n in fa["joints"]}
-            for joint in skeleton.joint_names:
-                assert joint in file_names and joint in fb["joints"], (a.name, joint)
-                worst = max(worst, float(np.linalg.norm(np.subtract(fa["joints"][file_names[joint]], fb["joints"][joint]))))
-        assert len(original["frames"]) == len(times) >= (5 if len(times) > 1 else 1)
-        assert worst <= AGREEMENT * skeleton.height, f"{a.name}: {worst / skeleton.height:.2e} H"
+        original = results[2 * k]
+        for back in [results[2 * k + 1]] + ([classic[k]] if k in classic else []):  # from the XML, from the .x3dv
+            assert back["loaded"], back["error"]
+            worst = 0.0
+            for fa, fb in zip(original["frames"], back["frames"]):
+                file_names = {(hanim.name_2_0("joint", n) or n) if old_names else n: n for n in fa["joints"]}
+                for joint in skeleton.joint_names:
+                    assert joint in file_names and joint in fb["joints"], (a.name, joint)
+                    worst = max(worst, float(np.linalg.norm(np.subtract(fa["joints"][file_names[joint]], fb["joints"][joint]))))
+            assert len(original["frames"]) == len(back["frames"]) == len(times) >= (5 if len(times) > 1 else 1)
+            assert worst <= AGREEMENT * skeleton.height, f"{a.name}: {worst / skeleton.height:.2e} H"
 
 
 @pytest.mark.parametrize(
