@@ -339,7 +339,19 @@ def xite_gltf(gltf_files, gltf_expected):
     return dict(zip(keys, harness.xite_sample(entries)))
 
 
-@pytest.mark.parametrize("key", KEYS, ids=KEY_IDS)
+# X_ITE's glTF import puts walk_hanim's ankles and toes 1.9-2.3e-4 H off over the first
+# tenth of a second (1.5-4e-5 H later), where the file's own keys, read by the glTF
+# rules (LINEAR: slerp/lerp, clamped ends), agree with `vhc fk` to 1e-8 H at t = 0 and
+# to 1.1e-5 H at every sample time (lead's check, 2026-12-17). Not understood yet, so
+# recorded as a strict expected failure: it fails the suite the day it passes.
+XITE_GLTF_KNOWN = {("walk_hanim-HAnimLOA1", ".gltf"), ("walk_hanim-HAnimLOA1", ".glb")}
+
+
+@pytest.mark.parametrize(
+    "key",
+    [pytest.param(k, marks=pytest.mark.xfail(strict=True, reason="X_ITE's glTF import is 2.3e-4 H off at walk_hanim's start")) if k in XITE_GLTF_KNOWN else k for k in KEYS],
+    ids=KEY_IDS,
+)
 def test_xite_plays_it_like_vhc_fk(key, xite_gltf, gltf_expected):
     """X_ITE loads every file without a warning; with no motion its joints are at the
     rest pose, with one they follow the first motion at every sample time."""

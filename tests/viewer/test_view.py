@@ -31,6 +31,15 @@ motion wave of Humanoid {
 """
 
 
+def _replace(path, text):
+    """Write the file as most editors save it: a new file renamed over the old, so the
+    viewer never reads it half written (a plain write_text raced the watcher at high
+    load: it once read the truncated file and showed that file's error)."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
 def _check(path):
     from vhdsl.cli import analyze_path, exit_for
     from vhdsl.ir.model import Model
@@ -50,7 +59,7 @@ def served(tmp_path_factory):
     xite = xite_dir()
     assert xite is not None, "X_ITE for vhc view is missing: run bash vhdsl/viewer/install.sh"
     path = tmp_path_factory.mktemp("view") / "wave.vh"
-    path.write_text(WAVE)
+    _replace(path, WAVE)
     server = serve(Viewer(str(path), _check), xite, 0)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
@@ -156,7 +165,7 @@ def test_page_plays_scrubs_shows_curves_and_follows_edits(chromium, served, tmp_
     # an edit: a new pose at the same time
     _set_time(page, 1.0)
     before = _canvas_pixels(page)
-    path.write_text(WAVE.replace("l_shoulder.rz = 150 deg", "l_shoulder.rz = 20 deg "))
+    _replace(path, WAVE.replace("l_shoulder.rz = 150 deg", "l_shoulder.rz = 20 deg "))
     page.wait_for_selector("body[data-status=ready][data-version='2']", timeout=60_000)
     _set_time(page, 1.0)
     after = _canvas_pixels(page)
@@ -164,7 +173,7 @@ def test_page_plays_scrubs_shows_curves_and_follows_edits(chromium, served, tmp_
     assert (after != before).any(axis=-1).mean() > 0.002
 
     # a broken edit: the diagnostics, and no stale figure
-    path.write_text(WAVE.replace("150 deg", "150 dge"))
+    _replace(path, WAVE.replace("150 deg", "150 dge"))
     page.wait_for_selector("body[data-status=error][data-version='3']", timeout=60_000)
     text = page.locator("#diagnostics").inner_text()
     assert "error[VH" in text and "wave.vh:6:" in text
@@ -172,7 +181,7 @@ def test_page_plays_scrubs_shows_curves_and_follows_edits(chromium, served, tmp_
     page.screenshot(path=str(tmp_path / "view-broken.png"))
 
     # fixed again: the figure is back
-    path.write_text(WAVE)
+    _replace(path, WAVE)
     page.wait_for_selector("body[data-status=ready][data-version='4']", timeout=60_000)
     assert page.locator("#canvas").is_visible()
     _set_time(page, 0.0)
@@ -199,7 +208,7 @@ def test_server_state_and_scene_are_the_compile(served):
 
 def test_vhc_view_command_serves_on_loopback(tmp_path):
     path = tmp_path / "wave.vh"
-    path.write_text(WAVE)
+    _replace(path, WAVE)
     process = subprocess.Popen(
         [sys.executable, "-m", "vhdsl", "view", str(path), "--no-browser"],
         stderr=subprocess.PIPE, text=True, env=dict(os.environ, PYTHONPATH=str(ROOT)),
