@@ -1,3 +1,4 @@
+#!/usr/bin/env python3
 """A coverage-guided fuzz target for the whole vhc pipeline (atheris / libFuzzer).
 
 One input is the bytes of a .vh file. It goes through what the commands do:
