@@ -315,6 +315,32 @@ def test_crlf_tabs_and_bom_are_normalised():
     assert assert_sound(text) == "skeleton S {\n    joint a root {\n        at end  // c\n    }\n}\n"
 
 
+@pytest.mark.parametrize("end", ["\r", "\r\r", "\n\r", "\r\n\r"])
+def test_a_lone_cr_is_a_line_break(end):
+    """A CR alone ends a line for the formatter as it does for positions and frame rows:
+    comments it separates stay separate lines (joined, `// a // b` would be one comment)
+    and a frame table's rows stay rows (joined, the table would change shape). Every
+    file ending is tried against the same text with LF, which must format the same."""
+    lines = [
+        "use humanoid",
+        "// first",
+        "// second // with slashes",
+        "motion m of Humanoid {",
+        "    rate 10 Hz",
+        "    channels pelvis.tx m",
+        "    frames {|  13.",
+        "  2",
+        "|}",
+        "}",
+    ]
+    text = end.join(lines) + end
+    breaks = end.replace("\r\n", "\n").replace("\r", "\n")  # what each ending is, in LFs
+    expected = format_text(breaks.join(lines) + breaks)
+    assert assert_sound(text) == expected
+    assert "// first\n" in expected and "\n// second // with slashes\n" in expected
+    assert "13.\n" in expected and "|}" in expected
+
+
 def test_non_ascii_comments_and_paths():
     out = assert_sound('use "./bras-épaule.vh" // épaule\nskeleton S { joint a root { at end // 肘\n} }\n')
     assert "// épaule" in out and "at end  // 肘" in out

@@ -174,11 +174,17 @@ def _added_blank(kind: str, items, index: int) -> str | None:
 _CONSTRAINTS = (ast.PlantDecl, ast.PinDecl, ast.ReachDecl, ast.FloorDecl)
 
 
+_LONE_CR = re.compile(rb"\r(?!\n)")
+
+
 class _Printer:
     """Prints statements into ``lines``, claiming each comment as it places it."""
 
     def __init__(self, source: SourceFile):
-        self.data = source.data
+        # A CR alone is a line break like LF and CRLF (as for positions and frame rows);
+        # the printer reads breaks as LF, so it sees each lone CR as one. Same length:
+        # every span and comment offset still points at the same byte.
+        self.data = _LONE_CR.sub(b"\n", source.data) if b"\r" in source.data else source.data
         found = trivia(source)  # scanned once per file, shared with its other readers
         self.comments, self.mask = found.comments, found.mask
         self.starts = [c.start for c in self.comments]
