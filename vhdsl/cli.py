@@ -178,7 +178,9 @@ def analyze_path(path: str, params, stdin: tuple[str, str] | None = None, import
 def _solved(program, diagnostics, sources):
     """Constraints that cannot be met are errors of `check` too (the solver runs when a
     motion is constrained, or a retarget carries constraints over)."""
-    if program is not None:
+    # Neither constraints nor a composition (a cheap superset of needs_solving) means
+    # nothing to solve, and the IR's kernels are not imported: `vhc check` stays quick.
+    if program is not None and any(m.constraints or m.composition is not None for m in program.motions.values()):
         from vhdsl.ir.model import needs_solving, solve_diagnostics
 
         if needs_solving(program):

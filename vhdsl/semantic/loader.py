@@ -25,7 +25,7 @@ from vhdsl.semantic.skeleton import build_skeleton
 from vhdsl.source import SourceFile, Span
 from vhdsl.syntax import ast
 from vhdsl.syntax.grammar import data_dir
-from vhdsl.syntax.parser import parse_source
+from vhdsl.syntax import cache
 
 
 #: A folder holding one of these is a project's root: a relative `use` stays inside it.
@@ -140,7 +140,8 @@ class Loader:
         source = self.read(path, display or str(path), use_span)
         if source is None:
             return None
-        return self._load_source(resolved, source)
+        # A file from disk may come from the parse cache (text given in memory never does).
+        return self._load_source(resolved, source, None if is_foreign(source.path) else cache.parse(source))
 
     def _load_source(self, resolved: Path, source: SourceFile, parsed=None) -> LoadedModule:
         """Check one module; ``parsed`` is ``parse_source(source)``'s result when the
@@ -153,6 +154,8 @@ class Loader:
             # spans into the file itself, so every later diagnostic points into it.
             module, errors, _ = import_source(source, self.import_options)
         else:
+            from vhdsl.syntax.parser import parse_source  # imports lark: only when needed
+
             module, errors = parse_source(source)
         self.diagnostics.extend(errors)
         loaded = LoadedModule(resolved, source, module, ok=module is not None)
