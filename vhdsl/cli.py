@@ -109,6 +109,25 @@ def stdin_argument(parser) -> None:
     )
 
 
+def param_argument(parser) -> None:
+    """``--param NAME=VALUE`` (repeatable), read by :func:`parse_params`."""
+    parser.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
+
+
+def diagnostic_format_argument(parser) -> None:
+    """``--format {text,concise,json}``: how a command that prints only diagnostics
+    prints them (:func:`print_diagnostics`)."""
+    parser.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
+
+
+def model_arguments(parser) -> None:
+    """What every command that loads one file for the IR takes after its own options:
+    ``--param``, the diagnostic ``--format`` and the .bvh reading options."""
+    param_argument(parser)
+    diagnostic_format_argument(parser)
+    import_arguments(parser)
+
+
 #: Length units of a file format that has none (BVH), for ``--unit``: the importers'
 #: :data:`vhdsl.importers.LENGTH_UNITS`, repeated so that ``vhc --help`` imports nothing.
 IMPORT_UNITS = ("cm", "mm", "m", "in")
@@ -149,8 +168,7 @@ def find_files(paths: list[str]):
     from vhdsl.rules.config import ConfigError, ConfigFinder
 
     try:
-        finder = ConfigFinder()
-        return collect_files(paths, skip=finder.skip, gitignore=finder.respect_gitignore, include=finder.include)
+        return ConfigFinder().collect(paths)
     except ConfigError as error:
         raise UsageError(str(error)) from None
 

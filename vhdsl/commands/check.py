@@ -8,14 +8,14 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_FAILURE, EXIT_OK, STDIN, analyze_path, exit_for, import_arguments, import_options, parse_params, print_diagnostics, read_stdin, stdin_argument
+from vhdsl.cli import EXIT_FAILURE, EXIT_OK, STDIN, analyze_path, diagnostic_format_argument, exit_for, import_arguments, import_options, param_argument, parse_params, print_diagnostics, read_stdin, stdin_argument
 
 
 def register(sub) -> None:
     check = sub.add_parser("check", help="parse and check files; print diagnostics", description="Parse and check .vh files.")
     check.add_argument("files", nargs="+", metavar="PATH", help="a .vh file, a folder (every *.vh below it) or - for standard input")
-    check.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
-    check.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
+    diagnostic_format_argument(check)
+    param_argument(check)
     check.add_argument("-q", "--quiet", action="store_true", help="print nothing when there are no problems")
     import_arguments(check)
     stdin_argument(check)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, check_fps, import_arguments, load_model, parse_params, print_diagnostics, read_stdin, stdin_argument
+from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, check_fps, load_model, model_arguments, parse_params, print_diagnostics, read_stdin, stdin_argument
 
 
 def register(sub) -> None:
@@ -32,9 +32,7 @@ def register(sub) -> None:
         help="how X3D writes motions: TimeSensor + interpolators (default), or one HAnimMotion node each (X3D 4.0; frames at --fps, or a frame table's own)",
     )
     p.add_argument("--bone", choices=["seed", "box", "none"], default="seed", help="segment shape: the seed paper's template bone (default), a box, or none")
-    p.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
-    p.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
-    import_arguments(p)
+    model_arguments(p)
     stdin_argument(p)
     p.set_defaults(handler=run)
 

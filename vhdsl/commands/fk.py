@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_OK, MAX_SAMPLES, MAX_TIME, UsageError, check_fps, import_arguments, import_options, load_model, parse_params
+from vhdsl.cli import EXIT_OK, MAX_SAMPLES, MAX_TIME, UsageError, check_fps, import_arguments, import_options, load_model, param_argument, parse_params
 
 FRAMES = ("world", "body", "local")
 TIME_UNITS = {"": 1.0, "s": 1.0, "ms": 0.001}
@@ -29,7 +29,7 @@ def register(sub) -> None:
     fk.add_argument("--fps", metavar="F", type=float, help="sample every 1/F s from 0 to the duration")
     fk.add_argument("--frame", choices=FRAMES, default="world", help="world (default); body: relative to the root, world-parallel axes; local: in the parent joint's frame")
     fk.add_argument("--velocity", action="store_true", help="add linear (m/s) and angular (rad/s) velocities")
-    fk.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
+    param_argument(fk)
     fk.add_argument("--format", choices=["json", "csv"], default="json", help="output format (default: json)")
     import_arguments(fk)
     fk.set_defaults(handler=run)

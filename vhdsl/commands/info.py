@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import sys
 
-from vhdsl.cli import EXIT_OK, UsageError, import_arguments, import_options, load_model, parse_params
+from vhdsl.cli import EXIT_OK, UsageError, import_arguments, import_options, load_model, param_argument, parse_params
 
 SEED_COM_FRACTION = 5.0 / 9.0
 
@@ -24,7 +24,7 @@ def register(sub) -> None:
     )
     info.add_argument("file", metavar="FILE")
     info.add_argument("--skeleton", metavar="S", help="describe only this skeleton")
-    info.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
+    param_argument(info)
     info.add_argument("--format", choices=["text", "json"], default="text", help="output format (default: text)")
     import_arguments(info)
     info.set_defaults(handler=run)

@@ -18,8 +18,6 @@ import sys
 from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, import_arguments, read_stdin, stdin_argument
 
 FORMATS = ["auto", "text", "concise", "json", "github", "sarif"]
-#: Below this many files one process is faster than starting workers.
-PARALLEL_FROM = 24
 
 
 def register(sub) -> None:
@@ -99,13 +97,8 @@ def run(args) -> int:
     stdin = read_stdin(args) if STDIN in args.paths else None
     try:
         finder = ConfigFinder(Path(args.config) if args.config else None, adjust)
-        jobs = args.jobs
-        if jobs is None:
-            from vhdsl.discovery import collect_files
-
-            files, _ = collect_files(args.paths, skip=finder.skip, gitignore=finder.respect_gitignore, include=finder.include)
-            jobs = (os.cpu_count() or 1) if len(files) >= PARALLEL_FROM else 1
-        result = lint_paths(args.paths, finder, jobs=jobs, progress=progress, stdin=stdin)
+        # Without -j, lint_paths picks the workers from the number of files it found.
+        result = lint_paths(args.paths, finder, jobs=args.jobs, progress=progress, stdin=stdin)
     except ConfigError as error:
         raise UsageError(str(error)) from None
     finally:

@@ -10,6 +10,14 @@ from vhdsl.cli import EXIT_FAILURE, UsageError, print_diagnostics
 INSTALL_HINT = 'install the pictures extra: pip install "vhdsl[plot]"'
 
 
+def picture_arguments(parser, output_help: str, motion_help: str) -> None:
+    """The options `vhc plot` and `vhc render` open with: FILE, ``-o OUT`` (required)
+    and ``--motion M``; each command words what its output and default motion are."""
+    parser.add_argument("file", metavar="FILE")
+    parser.add_argument("-o", "--output", required=True, metavar="OUT", help=output_help)
+    parser.add_argument("--motion", metavar="M", help=motion_help)
+
+
 def choose_motion(model, name):
     """The motion ``name``, else the file's only (or first own) motion; a file
     without one is a usage error that says so."""

@@ -11,7 +11,8 @@ from __future__ import annotations
 import os
 import sys
 
-from vhdsl.cli import EXIT_OK, UsageError, import_arguments, import_options, load_model, parse_params
+from vhdsl.cli import EXIT_OK, UsageError, import_options, load_model, model_arguments, parse_params
+from vhdsl.commands.pictures_common import picture_arguments
 
 
 def register(sub) -> None:
@@ -20,17 +21,13 @@ def register(sub) -> None:
         help="plot a motion's DOF curves or joint positions over time (.png, .svg, .pdf)",
         description="Plot DOF angles (keys as points, limits as bands) or joint world positions over time.",
     )
-    p.add_argument("file", metavar="FILE")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help="the picture: .png, .svg or .pdf")
-    p.add_argument("--motion", metavar="M", help="the motion (default: the file's first)")
+    picture_arguments(p, "the picture: .png, .svg or .pdf", "the motion (default: the file's first)")
     which = p.add_mutually_exclusive_group()
     which.add_argument("--joint", action="append", default=[], metavar="J", help="every DOF of joint J (repeatable); with --positions, joint or site J")
     which.add_argument("--dof", action="append", default=[], metavar="J.D", help="the DOF J.D (repeatable)")
     p.add_argument("--positions", action="store_true", help="world x/y/z of joints instead of DOF values")
     p.add_argument("--fps", type=float, metavar="F", help="samples per second of the curve (default: 200, or a frame table's rate)")
-    p.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
-    p.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
-    import_arguments(p)
+    model_arguments(p)
     p.set_defaults(handler=run)
 
 

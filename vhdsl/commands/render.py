@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_OK, UsageError, import_arguments, import_options, load_model, parse_params
+from vhdsl.cli import EXIT_OK, UsageError, import_options, load_model, model_arguments, parse_params
+from vhdsl.commands.pictures_common import picture_arguments
 
 STILL = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
 MOVING = {".gif": "gif", ".mp4": "mp4"}
@@ -23,18 +24,14 @@ def register(sub) -> None:
         help="draw the figure in its poses: a picture, a filmstrip or an animation (.png, .svg, .pdf, .gif)",
         description="Render the skeleton's bones at chosen times of a motion (or its rest pose), depth-sorted, with the floor and the centre of mass.",
     )
-    p.add_argument("file", metavar="FILE")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help=".png, .svg, .pdf (still or filmstrip), .gif or .mp4 (animation)")
-    p.add_argument("--motion", metavar="M", help="the motion (default: the file's first; none: the rest pose)")
+    picture_arguments(p, ".png, .svg, .pdf (still or filmstrip), .gif or .mp4 (animation)", "the motion (default: the file's first; none: the rest pose)")
     p.add_argument("--skeleton", metavar="S", help="the skeleton for the rest pose (default: the first)")
     when = p.add_mutually_exclusive_group()
     when.add_argument("--time", action="append", type=float, metavar="T", help="a time in seconds (repeatable: a filmstrip)")
     when.add_argument("--frames", type=int, metavar="N", help="N times spread evenly over the motion (a filmstrip)")
     p.add_argument("--view", choices=["front", "side", "top", "three-quarter"], default="three-quarter", help="where the camera looks from (default: three-quarter)")
     p.add_argument("--fps", type=float, default=15.0, metavar="F", help="frames per second of a .gif/.mp4 (default: 15)")
-    p.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
-    p.add_argument("--format", choices=["text", "concise", "json"], default="text", help="diagnostic format (default: text)")
-    import_arguments(p)
+    model_arguments(p)
     p.set_defaults(handler=run)
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sys
 
-from vhdsl.cli import EXIT_FAILURE, EXIT_OK, UsageError, import_arguments, parse_params, print_diagnostics
+from vhdsl.cli import EXIT_FAILURE, EXIT_OK, UsageError, import_arguments, param_argument, parse_params, print_diagnostics
 
 
 def register(sub) -> None:
@@ -22,7 +22,7 @@ def register(sub) -> None:
     p.add_argument("--motion", metavar="M", help="the motion to play (default: the file's first)")
     p.add_argument("--port", type=int, default=0, metavar="N", help="the port (default: any free one)")
     p.add_argument("--no-browser", action="store_true", help="do not open the system's web browser")
-    p.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a skeleton parameter, e.g. height=1.8m")
+    param_argument(p)
     import_arguments(p)
     p.set_defaults(handler=run)
 

@@ -269,6 +269,14 @@ class ConfigFinder:
         """For :func:`vhdsl.discovery.walk`: the extend-include globs of the path's configuration."""
         return self.for_folder(path.parent).includes(path)
 
+    def collect(self, paths: list[str]):
+        """:func:`vhdsl.discovery.collect_files` of ``paths`` with each folder's filters
+        (its exclude and extend-include globs, respect-gitignore): (files, problems).
+        The one place that spells them, for every command that walks folders."""
+        from vhdsl.discovery import collect_files
+
+        return collect_files(paths, skip=self.skip, gitignore=self.respect_gitignore, include=self.include)
+
     def respect_gitignore(self, folder: Path) -> bool:
         return self.for_folder(folder).respect_gitignore
 

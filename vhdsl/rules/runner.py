@@ -165,13 +165,19 @@ def _lint_one(job):
     return diagnostics, {p: s for p, s in sources.items() if p in needed}
 
 
-def lint_paths(paths: list[str], config: Config | ConfigFinder, jobs: int = 1, progress=None, stdin: tuple[str, str] | None = None) -> LintResult:
-    """Lint every file under ``paths``; ``jobs`` worker processes (1: in this process);
+#: From how many files `jobs=None` (`vhc lint` without -j) lints in parallel: below
+#: it, starting the workers costs more than they save.
+PARALLEL_FROM = 24
+
+
+def lint_paths(paths: list[str], config: Config | ConfigFinder, jobs: int | None = 1, progress=None, stdin: tuple[str, str] | None = None) -> LintResult:
+    """Lint every file under ``paths``; ``jobs`` worker processes (1: in this process;
+    None: one per CPU from :data:`PARALLEL_FROM` files on, else 1);
     ``progress(done, total)`` is called after each file when given. ``-`` in ``paths``
     is ``stdin``: (the name to show and configure it by, its text). ``config`` is one
     Config for every file, or a ConfigFinder that gives each file its nearest one."""
     finder = config if isinstance(config, ConfigFinder) else ConfigFinder.fixed(config)
-    files, problems = collect_files(paths, skip=finder.skip, gitignore=finder.respect_gitignore, include=finder.include)
+    files, problems = finder.collect(paths)
     result = LintResult(files, list(problems))
     if STDIN in files:
         shown, text = stdin if stdin is not None else ("<stdin>", "")
@@ -180,6 +186,8 @@ def lint_paths(paths: list[str], config: Config | ConfigFinder, jobs: int = 1, p
         _collect(result, [lint_file(shown, finder.for_path(shown), text=text)], 1, None)
     if not files:
         return result
+    if jobs is None:
+        jobs = (os.cpu_count() or 1) if len(files) >= PARALLEL_FROM else 1
     jobs = max(1, min(jobs, len(files)))
     jobs_list = [(f, finder.for_path(f)) for f in files]
     if jobs == 1:
