@@ -99,6 +99,15 @@ def test_turned_off_or_unwritable(monkeypatch, tmp_path):
     blocker.write_text("a file where the folder should be")
     monkeypatch.setenv("VHC_CACHE_DIR", str(blocker / "below"))
     assert cache.parse(source)[0] == fresh
+    # no home folder to find (HOME unset, no passwd entry): parsed, not cached
+    monkeypatch.delenv("VHC_CACHE_DIR")
+    monkeypatch.delenv("XDG_CACHE_HOME", raising=False)
+
+    def no_home():
+        raise RuntimeError("Could not determine home directory.")
+
+    monkeypatch.setattr(Path, "home", staticmethod(no_home))
+    assert cache.parse(source)[0] == fresh
 
 
 def test_the_cache_stays_bounded(folder, monkeypatch, tmp_path):

@@ -34,6 +34,7 @@ trusts the files in its folder: it is the user's own.
 
 from __future__ import annotations
 
+import copyreg
 import hashlib
 import os
 import pickle
@@ -92,7 +93,10 @@ def key(path: str, data: bytes) -> str:
 def parse(source):
     """:func:`vhdsl.syntax.parser.parse_source` of ``source`` (a SourceFile read from
     disk), from the cache when it holds it; a fresh successful parse is stored."""
-    folder = cache_dir()
+    try:
+        folder = cache_dir()  # Path.home() raises when there is no home to find
+    except Exception:
+        folder = None
     if folder is None:
         return _parse(source)
     try:
@@ -147,12 +151,19 @@ def _write(folder: Path, entry: Path, k: str, module) -> None:
 class _Pickler(pickle.Pickler):
     """Stores the parser's span-carrying list (``_Seq``, left in a node's list
     fields) as the plain list it is to every later stage, so that reading the cache
-    never imports the parser, and with it lark."""
+    never imports the parser, and with it lark. A dispatch table, not
+    ``reducer_override``: that would be a Python call for every object pickled."""
 
-    def reducer_override(self, obj):
-        if isinstance(obj, list) and type(obj) is not list:
-            return list, (list(obj),)
-        return NotImplemented
+    def __init__(self, file, protocol):
+        from vhdsl.syntax.parser import _Seq  # imported already: this file was just parsed
+
+        super().__init__(file, protocol=protocol)
+        self.dispatch_table = dict(copyreg.dispatch_table)
+        self.dispatch_table[_Seq] = _as_list
+
+
+def _as_list(seq):
+    return list, (list(seq),)
 
 
 def _prune(folder: Path) -> None:
