@@ -9,6 +9,10 @@ then times a fresh ``vhc lint -j JOBS --format concise`` process over the folder
 each JOBS, interleaved, 3 times (medians; wall clock with process start and imports,
 and the CPU time of the command and its workers), checks that every -j finds the same,
 and prints files per second, the speed-up over the first JOBS and the load average.
+
+The parse cache is off for these runs (``VHC_NO_CACHE=1``: every file parsed, the
+cold case); one more row times the second JOBS with the cache warm (a cache folder of
+the benchmark's own, filled by a first run), the state of a repeated lint.
 """
 
 from __future__ import annotations
@@ -47,13 +51,21 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         variants(n, folder)
-        env = dict(os.environ, PYTHONPATH=str(ROOT))
+        cache = folder / ".cache"  # a dot folder: the lint's walk skips it
+        env = dict(os.environ, PYTHONPATH=str(ROOT), VHC_CACHE_DIR=str(cache), VHC_NO_CACHE="1")
         env.pop("GITHUB_ACTIONS", None)
-        walls = {j: [] for j in job_counts}
-        cpus = {j: [] for j in job_counts}
+        warm = f"{job_counts[min(1, len(job_counts) - 1)]} (cache warm)"
+        rows = job_counts + [warm]
+        envs = {j: env for j in job_counts}
+        envs[warm] = dict(env, VHC_NO_CACHE="0")
+        subprocess.run([sys.executable, "-m", "vhdsl", "lint", "--format", "concise", "--no-progress", str(folder)], env=envs[warm], capture_output=True)
+        walls = {j: [] for j in rows}
+        cpus = {j: [] for j in rows}
         outputs = {}
         for _ in range(runs):
-            for jobs in job_counts:  # interleaved, so that load changes hit every -j alike
+            for row in rows:  # interleaved, so that load changes hit every -j alike
+                jobs = row.split()[0]
+                env = envs[row]
                 before = resource.getrusage(resource.RUSAGE_CHILDREN)
                 start = time.perf_counter()
                 result = subprocess.run(
@@ -62,22 +74,24 @@ def main() -> int:
                     capture_output=True,
                     text=True,
                 )
-                walls[jobs].append(time.perf_counter() - start)
+                walls[row].append(time.perf_counter() - start)
                 after = resource.getrusage(resource.RUSAGE_CHILDREN)
-                cpus[jobs].append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+                cpus[row].append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
                 if result.returncode not in (0, 1):
                     sys.stderr.write(result.stderr)
                     return 1
-                outputs[jobs] = result.stdout
+                outputs[row] = result.stdout
         if len(set(outputs.values())) != 1:
             print("the findings differ between job counts", file=sys.stderr)
             return 1
         findings = len(next(iter(outputs.values())).splitlines())
+        print(f"goal: `vhc lint -j 2` on 500 files ≤ 2 s wall on an idle machine, and a speed-up over -j 1; anchor: -j {job_counts[0]}, same run")
         print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}; {os.cpu_count()} CPUs; {n} files, {findings} findings (the same for every -j); medians of {runs}")
         base = statistics.median(walls[job_counts[0]])
-        for jobs in job_counts:
-            wall, cpu = statistics.median(walls[jobs]), statistics.median(cpus[jobs])
-            print(f"vhc lint -j {jobs}: {wall:6.2f} s wall ({n / wall:5.0f} files/s), {cpu:6.2f} s CPU (all processes); speed-up over -j {job_counts[0]}: {base / wall:.2f}x")
+        print(f"{'command':34}{'wall':>9}{'files/s':>9}{'CPU (all processes)':>21}{'speed-up':>10}")
+        for row in rows:
+            wall, cpu = statistics.median(walls[row]), statistics.median(cpus[row])
+            print(f"{'vhc lint -j ' + row:34}{wall:7.2f} s{n / wall:9.0f}{cpu:19.2f} s{base / wall:9.2f}x")
         return 0
 
 

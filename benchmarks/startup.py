@@ -8,6 +8,10 @@ average, and each command's cost beyond ``python -c pass``. On a shared machine 
 CPU times and the difference to ``python -c pass`` are what to compare; issue 15's goal
 is ``vhc check examples/walk.vh`` ≤ 200 ms wall on an idle machine.
 
+``check`` runs twice: with the parse cache warm (its usual state: the second check of
+a file and every check of the stdlib's modules; a cache folder of its own, filled by
+the warm-up) and with ``VHC_NO_CACHE=1`` (every file parsed, lark imported).
+
 Also printed: which heavy packages each command imported (``-X importtime``), so that
 a command that starts importing something it does not need shows up here.
 """
@@ -19,16 +23,20 @@ import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 HEAVY = ("numpy", "pydantic", "lark", "jinja2", "vhdsl.backends", "vhdsl.rules", "vhdsl.ir", "vhdsl.lsp")
+GOAL_MS = 200.0
+WALK = str(ROOT / "examples" / "walk.vh")
 
 COMMANDS = [
-    ("python -c pass", [sys.executable, "-c", "pass"]),
-    ("vhc --version", [sys.executable, "-m", "vhdsl", "--version"]),
-    ("vhc check examples/walk.vh", [sys.executable, "-m", "vhdsl", "check", "-q", str(ROOT / "examples" / "walk.vh")]),
+    ("python -c pass", [sys.executable, "-c", "pass"], {}),
+    ("vhc --version", [sys.executable, "-m", "vhdsl", "--version"], {}),
+    ("vhc check walk.vh (cache warm)", [sys.executable, "-m", "vhdsl", "check", "-q", WALK], {}),
+    ("vhc check walk.vh (no cache)", [sys.executable, "-m", "vhdsl", "check", "-q", WALK], {"VHC_NO_CACHE": "1"}),
 ]
 
 
@@ -49,23 +57,30 @@ def imported(argv, env) -> list[str]:
 
 def main() -> int:
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 20
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    for _, argv in COMMANDS:  # warm the file cache and lark's table cache
-        run(argv, env)
-    walls = {label: [] for label, _ in COMMANDS}
-    cpus = {label: [] for label, _ in COMMANDS}
-    for _ in range(runs):
-        for label, argv in COMMANDS:
-            wall, cpu = run(argv, env)
-            walls[label].append(wall)
-            cpus[label].append(cpu)
-    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}; {runs} runs each, interleaved; medians")
-    base_wall, base_cpu = statistics.median(walls[COMMANDS[0][0]]), statistics.median(cpus[COMMANDS[0][0]])
-    for label, argv in COMMANDS:
+    with tempfile.TemporaryDirectory() as cache:
+        base_env = dict(os.environ, PYTHONPATH=str(ROOT), VHC_CACHE_DIR=cache)
+        base_env.pop("VHC_NO_CACHE", None)
+        envs = {label: dict(base_env, **extra) for label, _, extra in COMMANDS}
+        for label, argv, _ in COMMANDS:  # warm the file cache, lark's table cache and the parse cache
+            run(argv, envs[label])
+        walls = {label: [] for label, _, _ in COMMANDS}
+        cpus = {label: [] for label, _, _ in COMMANDS}
+        for _ in range(runs):
+            for label, argv, _ in COMMANDS:
+                wall, cpu = run(argv, envs[label])
+                walls[label].append(wall)
+                cpus[label].append(cpu)
+        heavy = {label: ", ".join(imported(argv, envs[label])) or "none" for label, argv, _ in COMMANDS}
+    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
+    print(f"goal: `vhc check examples/walk.vh` ≤ {GOAL_MS:.0f} ms wall on an idle machine; anchor: `python -c pass`, same run")
+    print(f"load average {load}; {runs} runs each, interleaved; medians")
+    anchor = COMMANDS[0][0]
+    base_wall, base_cpu = statistics.median(walls[anchor]), statistics.median(cpus[anchor])
+    print(f"{'command':32}{'wall':>10}{'CPU':>10}{'wall - anchor':>15}{'CPU - anchor':>14}{'CPU / anchor':>14}  imports")
+    for label, _, _ in COMMANDS:
         wall, cpu = statistics.median(walls[label]), statistics.median(cpus[label])
-        extra = "" if label == COMMANDS[0][0] else f"  (+{(wall - base_wall) * 1e3:.0f} ms wall, +{(cpu - base_cpu) * 1e3:.0f} ms CPU over python -c pass)"
-        heavy = ", ".join(imported(argv, env)) or "none"
-        print(f"{label:28} {wall * 1e3:7.1f} ms wall {cpu * 1e3:7.1f} ms CPU{extra}; imports: {heavy}")
+        extra = ("", "", "") if label == anchor else (f"+{(wall - base_wall) * 1e3:.0f} ms", f"+{(cpu - base_cpu) * 1e3:.0f} ms", f"{cpu / base_cpu:.1f}x")
+        print(f"{label:32}{wall * 1e3:7.1f} ms{cpu * 1e3:7.1f} ms{extra[0]:>15}{extra[1]:>14}{extra[2]:>14}  {heavy[label]}")
     return 0
 
 
