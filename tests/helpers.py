@@ -1,4 +1,5 @@
-"""Small helpers shared by the tests: check a text, locate a diagnostic."""
+"""Small helpers shared by the tests: check a text, locate a diagnostic, the world
+position of a constrained point."""
 
 from __future__ import annotations
 
@@ -21,3 +22,11 @@ def positions(text: str, path: str = "case.vh"):
             line, column = sources[d.span.path].location(d.span.start)
             out.append((d.code, line, column))
     return out
+
+
+def world_point(skeleton, q, name: str, kind: str):
+    """World positions (N, 3) of the site or joint ``name`` at the poses ``q`` (N, D)
+    of a lowered skeleton, by its forward kinematics."""
+    fk = skeleton.forward(q)
+    joint, offset = skeleton.point(name, kind)
+    return fk.positions[:, joint] + fk.rotations[:, joint] @ offset

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import vhdsl
+from tests.helpers import world_point
 from vhdsl.semantic import analyze_text
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -22,17 +23,7 @@ GYMNASTICS = ROOT / "examples" / "gymnastics.vh"
 HAND_SOLVED = Path(__file__).parent / "gymnastics_hand_solved.vh"
 
 
-def _point(skeleton, name, kind):
-    if kind == "site":
-        i = skeleton.site_names.index(name)
-        return int(skeleton.site_joint[i]), skeleton.site_offsets[i]
-    return skeleton.joint_index(name), np.zeros(3)
-
-
-def _positions(skeleton, q, name, kind):
-    fk = skeleton.forward(q)
-    joint, offset = _point(skeleton, name, kind)
-    return fk.positions[:, joint] + fk.rotations[:, joint] @ offset
+_positions = world_point
 
 
 @pytest.fixture(scope="module", params=[1.5, 1.9])
@@ -104,8 +95,16 @@ def test_every_example_constraint_holds_at_every_sampled_frame():
                 inside = (sample.times >= c.start - 1e-9) & (sample.times <= c.end + 1e-9)
                 p = _positions(model.skeleton(motion.skeleton_name), sample.values[inside], c.target, c.target_kind)
                 if c.kind == "plant":
-                    goal = _positions(model.skeleton(motion.skeleton_name), motion.base.values_at(np.array([c.start])), c.target, c.target_kind)
+                    # It stays where the edited motion has it at its start; that is
+                    # where the source has it, unless another constraint acts then
+                    # (a hand-off: the toe planted as the ankle's plant ends).
+                    skeleton = model.skeleton(motion.skeleton_name)
+                    goal = _positions(skeleton, motion.values_at(np.array([c.start])), c.target, c.target_kind)
                     error = np.linalg.norm(p - goal, axis=1)
+                    handoff = any(o is not c and o.start - 1e-9 <= c.start <= o.end + 1e-9 for o in motion.constraints)
+                    if not handoff:
+                        source = _positions(skeleton, motion.base.values_at(np.array([c.start])), c.target, c.target_kind)
+                        assert np.linalg.norm(goal - source) <= 1e-4, (path.name, c.target)
                 elif c.kind == "floor":
                     error = np.maximum(-p[:, 1], 0.0)
                 elif c.anchor is not None:

@@ -10,22 +10,13 @@ import numpy as np
 import pytest
 
 import vhdsl
+from tests.helpers import world_point
 from vhdsl.ir.ik import Solver, Task
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _point(skeleton, name, kind):
-    if kind == "site":
-        i = skeleton.site_names.index(name)
-        return int(skeleton.site_joint[i]), skeleton.site_offsets[i]
-    return skeleton.joint_index(name), np.zeros(3)
-
-
-def _positions(skeleton, q, name, kind):
-    fk = skeleton.forward(q)
-    joint, offset = _point(skeleton, name, kind)
-    return fk.positions[:, joint] + fk.rotations[:, joint] @ offset
+_positions = world_point
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +53,7 @@ def test_reachable_targets_are_met_inside_the_limits(humanoid):
     # Goals made by forward kinematics of random arm poses inside the limits: reachable.
     q_goal = np.zeros((n, len(humanoid.dofs)))
     q_goal[:, allowed] = rng.uniform(limits[allowed, 0], limits[allowed, 1], (n, allowed.sum()))
-    joint, offset = _point(humanoid, "l_hand_tip", "site")
+    joint, offset = humanoid.point("l_hand_tip", "site")
     goal = _positions(humanoid, q_goal, "l_hand_tip", "site")
     result = Solver(humanoid).solve(np.zeros_like(q_goal), [Task(joint, offset, goal, np.ones(n), allowed)])
     assert (result.q >= limits[:, 0]).all() and (result.q <= limits[:, 1]).all()
@@ -83,7 +74,7 @@ def test_a_binding_limit_is_made_up_by_the_other_dofs(humanoid):
     q0 = np.zeros((1, len(humanoid.dofs)))
     q_goal = q0.copy()
     q_goal[0, humanoid.dof_index("l_hip.rx")] = 0.4  # extension: the foot goes back
-    joint, offset = _point(humanoid, "l_talocrural", "joint")
+    joint, offset = humanoid.point("l_talocrural", "joint")
     goal = _positions(humanoid, q_goal, "l_talocrural", "joint")
     result = Solver(humanoid).solve(q0, [Task(joint, offset, goal, np.ones(1), allowed)])
     assert result.position_error[0, 0] < 1e-5

@@ -12,8 +12,9 @@ by level until C holds. Here:
    limits, the IK solver (:mod:`vhdsl.ir.ik`: damped least squares on the whole tree,
    limits as box constraints, started from the current pose — the previous level's
    result, so each level is warm-started) finds the pose that meets the constraints;
-   the difference from the current pose is fitted, in the least-squares sense, by the
-   level's B-spline and added to ω.
+   the difference from the current pose is fitted by the level's B-spline (penalised
+   least squares, each DOF only at the frames of the constraints that may move it: see
+   :func:`fit_level`) and added to ω. Knots are never finer than the grid.
 3. Refinement stops when every constraint holds within :data:`SOLVE_TOLERANCE` at every
    frame and no DOF leaves its limits, at the latest at the level whose knot spacing
    reaches the frame spacing (plus :data:`EXTRA_PASSES` passes at that level).
@@ -95,24 +96,152 @@ class Level:
         return np.einsum("nk,nkd->nd", weights, self.control[index])
 
 
-def fit_level(t: np.ndarray, values: np.ndarray, h: float, duration: float, periodic: bool) -> Level:
-    """The cubic B-spline with knot spacing ``h`` that approximates ``values`` (F, D)
-    at times ``t`` (F,), by the multilevel B-spline approximation Lee & Shin use (Lee,
-    Wolberg & Shin 1997): each data point asks each of its four control points for
-    φ = w r / Σ w², and a control point takes the w²-weighted mean of what it is asked;
-    one with no data stays 0, so the level adds nothing where nothing is asked. O(F):
-    a scatter-add, no linear system (ten minutes at 120 Hz is 72,000 frames)."""
+SMOOTHING = 1e-3  # α: weight of the control points' second differences against the data
+MARGIN = 2  # knots beyond the data over which a level returns to 0
+DENSE_PERIODIC = 2048  # a cyclic system up to this many control points is solved densely
+
+
+def fit_level(t: np.ndarray, values: np.ndarray, h: float, duration: float, periodic: bool, mask: np.ndarray | None = None) -> Level:
+    """:func:`_fit` for each group of DOFs that have data at the same frames: ``mask``
+    (F, D) bool says where a DOF's value is data (a constraint that may move it acts
+    there, or it is outside its limits); elsewhere it is free. Without this, a DOF
+    that one constraint moves would be asked to stay at 0 at the frames of another
+    constraint that does not move it (the arm during a floor contact, outside its
+    reach), and its displacement would be a step at the edges of its own interval."""
+    if mask is None:
+        return _fit(t, values, h, duration, periodic)
+    columns, group = np.unique(np.packbits(mask, axis=0), axis=1, return_inverse=True)
+    group = np.asarray(group).ravel()
+    control = None
+    for g in range(columns.shape[1]):
+        dofs = np.flatnonzero(group == g)
+        rows = mask[:, dofs[0]]
+        if not rows.any():
+            continue
+        level = _fit(t[rows], values[np.ix_(rows, dofs)], h, duration, periodic)
+        if control is None:
+            control = np.zeros((len(level.control), values.shape[1]))
+        control[:, dofs] = level.control
+    if control is None:
+        return _fit(t[:0], values[:0], h, duration, periodic)
+    return Level(h, control, periodic)
+
+
+def _fit(t: np.ndarray, values: np.ndarray, h: float, duration: float, periodic: bool) -> Level:
+    """The cubic B-spline with knot spacing ``h`` that fits ``values`` (F, D) at times
+    ``t`` (F,) by penalised least squares:
+
+        min_c  Σ_f |Σ_k B_k(t_f) c_k − r_f|²  +  α ρ Σ_k |c_k − 2 c_{k+1} + c_{k+2}|²
+
+    The penalty is the discrete ∫|ω''|² of the level (for a uniform cubic B-spline ω''
+    at the knots is Δ²c / h²), ρ the data rows per control point (so α does not
+    depend on the rate), α = :data:`SMOOTHING`. Control points farther than
+    :data:`MARGIN` knots from every datum are held at 0, so a level adds nothing far
+    from the frames that ask for it and returns to 0 smoothly beside them. Lee & Shin
+    fit each level by the multilevel B-spline approximation (a weighted average, no
+    system); least squares leaves far less for the finer levels at the edges of a
+    constraint's interval, and the finest levels are what would otherwise turn those
+    edges into corners. The normal matrix is banded (bandwidth 3): O(F) per level."""
     intervals = max(1, int(round(duration / h)))
     count = intervals if periodic else intervals + 3
     index, weights = _basis(t, h, count, periodic)
+    bands = np.zeros((4, count))  # bands[k, i] = A[i + k, i] (mod count when periodic)
+    rhs = np.zeros((count, values.shape[1]))
+    for a in range(4):
+        np.add.at(rhs, index[:, a], weights[:, a, None] * values)
+        for b in range(a, 4):
+            np.add.at(bands[b - a], index[:, a], weights[:, a] * weights[:, b])
+    touched = np.zeros(count, dtype=bool)
+    touched[index.ravel()] = True
+    near = touched.copy()
+    for s in range(1, MARGIN + 1):
+        if periodic:
+            near |= np.roll(touched, s) | np.roll(touched, -s)
+        else:
+            near[s:] |= touched[:-s]
+            near[:-s] |= touched[s:]
+    rho = max(1.0, len(t) / max(1, int(touched.sum())))
+    # The penalty's (1, −2, 1) rows, summed into the bands: diagonal 1, 4, …, 4, 1 etc.
+    rows = count if periodic else count - 2
+    penalty = np.zeros((3, count))
+    start = np.arange(rows)
+    v = np.array([1.0, -2.0, 1.0])
+    for a in range(3):
+        for b in range(a, 3):
+            np.add.at(penalty[b - a], np.mod(start + a, count), v[a] * v[b])
+    bands[:3] += SMOOTHING * rho * penalty
+    bands[0] += np.where(near, 1e-12 * rho, 1e6 * rho)  # far from the data: 0
+    if periodic and count > DENSE_PERIODIC:
+        return _average_fit(t, values, h, count, index, weights)
+    if periodic:
+        control = _solve_cyclic(bands, rhs)
+    else:
+        control = _solve_banded(bands, rhs)
+    control[~near] = 0.0
+    return Level(h, control, periodic)
+
+
+def _solve_banded(bands: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solve A x = rhs for a symmetric positive-definite A given by its lower
+    ``bands`` (p+1, n), bands[k, i] = A[i + k, i]: banded Cholesky, O(n p²), the
+    columns of ``rhs`` (n, D) at once. (numpy has no banded solver; the loop runs over
+    control points, a few scalar operations each.)"""
+    p1, n = bands.shape
+    p = p1 - 1
+    A = bands.tolist()
+    L = [[0.0] * n for _ in range(p1)]  # L[k][i] = L[i + k, i]
+    for i in range(n):
+        s = A[0][i]
+        for k in range(1, min(p, i) + 1):
+            s -= L[k][i - k] ** 2
+        d = s ** 0.5
+        L[0][i] = d
+        for k in range(1, min(p, n - 1 - i) + 1):
+            s = A[k][i]
+            for j in range(1, p - k + 1):
+                if i - j < 0:
+                    break
+                s -= L[k + j][i - j] * L[j][i - j]
+            L[k][i] = s / d
+    Lb = np.array(L)
+    y = np.array(rhs, dtype=float)
+    for i in range(n):  # forward: L y = rhs
+        for k in range(1, min(p, i) + 1):
+            y[i] -= Lb[k, i - k] * y[i - k]
+        y[i] /= Lb[0, i]
+    for i in range(n - 1, -1, -1):  # back: Lᵀ x = y
+        for k in range(1, min(p, n - 1 - i) + 1):
+            y[i] -= Lb[k, i] * y[i + k]
+        y[i] /= Lb[0, i]
+    return y
+
+
+def _solve_cyclic(bands: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """The same for a cyclic band (a loop's periodic spline), solved densely (at most
+    :data:`DENSE_PERIODIC` control points: a cycle is short)."""
+    p1, n = bands.shape
+    full = np.zeros((n, n))
+    i = np.arange(n)
+    for k in range(p1):
+        full[np.mod(i + k, n), i] += bands[k]
+        if k:
+            full[i, np.mod(i + k, n)] += bands[k]
+    return np.linalg.solve(full, rhs)
+
+
+def _average_fit(t, values, h, count, index, weights) -> Level:
+    """The multilevel B-spline approximation of Lee, Wolberg & Shin (1997), Lee &
+    Shin's own fit: each datum asks each of its four control points for
+    φ = w r / Σ w², a control point takes the w²-weighted mean of what it is asked.
+    Used for a cycle longer than :data:`DENSE_PERIODIC` control points."""
     w2 = weights * weights
-    share = weights / w2.sum(axis=1, keepdims=True)  # (F, 4): φ = share · r
+    share = weights / w2.sum(axis=1, keepdims=True)
     numerator = np.zeros((count, values.shape[1]))
     denominator = np.zeros(count)
     np.add.at(numerator, index.ravel(), (w2 * share)[..., None].reshape(-1, 1) * np.repeat(values, 4, axis=0))
     np.add.at(denominator, index.ravel(), w2.ravel())
     control = np.divide(numerator, denominator[:, None], out=np.zeros_like(numerator), where=denominator[:, None] > 0)
-    return Level(h, control, periodic)
+    return Level(h, control, True)
 
 
 @dataclass(frozen=True)
@@ -238,13 +367,32 @@ class _Problem:
         self.solver = Solver(sk)
         self.tangent = Tangent(sk)
         self.tasks = [self._task(c) for c in self.constraints]
+        self._chain_plants()
+
+    def _chain_plants(self) -> None:
+        """A plant that starts where another constraint already acts (the toe planted
+        as the planted ankle's interval ends) stays where the edited motion puts it
+        then, not where the source did: the source's foot may have slid, and the two
+        goals would disagree at the frame they share (a jump in the solution there).
+        Its goal is the point after solving the constraints acting at its first frame
+        (one frame, from the source's pose); plants are taken in time order, so a
+        chain of hand-offs follows the edited foot."""
+        order = sorted(range(len(self.tasks)), key=lambda i: self.constraints[i].start)
+        for i in order:
+            c, task = self.constraints[i], self.tasks[i]
+            if c.kind != "plant":
+                continue
+            frame = int(np.flatnonzero(self.frames(c.start, c.start))[0])
+            others = [t for j, t in enumerate(self.tasks) if j != i and t.weight[frame] > 0]
+            if not others:
+                continue
+            q = self.base.values_at(self.times[frame : frame + 1])
+            q = self.solver.solve(q, [_rows(t, np.array([frame])) for t in others], tolerance=1e-9).q
+            fk = self.skeleton.forward(q)
+            task.goal[:] = fk.positions[0, task.joint] + fk.rotations[0, task.joint] @ task.offset
 
     def _point(self, name: str, kind: str) -> tuple[int, np.ndarray]:
-        sk = self.skeleton
-        if kind == "site":
-            i = sk.site_names.index(name)
-            return int(sk.site_joint[i]), np.array(sk.site_offsets[i], dtype=float)
-        return sk.joint_index(name), np.zeros(3)
+        return self.skeleton.point(name, kind)
 
     def _allowed(self, c) -> np.ndarray:
         """The DOFs constraint ``c`` may move (see Constraint.moving)."""
@@ -368,8 +516,10 @@ def solve(base: MotionIR, constraints, name: str, span, rate: float | None = Non
     levels: list[Level] = []
     displacement = Displacement((), D)
     constrained = np.zeros(len(times), dtype=bool)
+    data = np.zeros((len(times), D), dtype=bool)  # where a DOF's displacement is data
     for task in problem.tasks:
         constrained |= task.weight > 0
+        data |= (task.weight > 0)[:, None] & task.allowed[None, :]
     duration = problem.duration
     finest = 1.0 / problem.rate
     h = duration / COARSE_INTERVALS
@@ -377,7 +527,8 @@ def solve(base: MotionIR, constraints, name: str, span, rate: float | None = Non
     while True:
         omega = displacement(times)
         q_now = problem.tangent.plus(q_base, omega)
-        outside = ((q_now < lo[None] - LIMIT_SLACK) | (q_now > hi[None] + LIMIT_SLACK)).any(axis=1)
+        outside_dofs = (q_now < lo[None] - LIMIT_SLACK) | (q_now > hi[None] + LIMIT_SLACK)
+        outside = outside_dofs.any(axis=1)
         rows = np.flatnonzero(constrained | outside)
         if len(rows) == 0:
             break
@@ -393,7 +544,7 @@ def solve(base: MotionIR, constraints, name: str, span, rate: float | None = Non
                 break
         # What is left, in ω's coordinates: the IK pose ⊖ the source, less ω so far.
         residual = problem.tangent.minus(result.q, q_base[rows]) - omega[rows]
-        level = fit_level(times[rows], residual, max(h, finest * 0.5), duration, problem.loop)
+        level = fit_level(times[rows], residual, max(h, finest), duration, problem.loop, data[rows] | outside_dofs[rows])
         levels.append(level)
         displacement = Displacement(tuple(levels), D)
         h /= 2.0

@@ -243,6 +243,14 @@ class SkeletonIR:
     def dof_index(self, name: str) -> int:
         return self._dof_index[name]
 
+    def point(self, name: str, kind: str) -> tuple[int, np.ndarray]:
+        """(joint index, offset (3,) in that joint's frame) of a point named by a
+        constraint: a site (``kind == "site"``) or a joint's origin."""
+        if kind == "site":
+            i = self.site_names.index(name)
+            return int(self.site_joint[i]), np.array(self.site_offsets[i], dtype=float)
+        return self.joint_index(name), np.zeros(3)
+
     @cached_property
     def _joint_index(self) -> dict[str, int]:
         return {n: i for i, n in enumerate(self.joint_names)}
