@@ -181,6 +181,18 @@ def _apply(fixes: dict) -> None:
         doc.write_text(text, encoding="utf-8")
 
 
+def test_every_python_block_runs():
+    """Every ```python block of the docs runs as written, from the repository's root
+    (one interpreter for all of them, each block in a fresh namespace)."""
+    found = [b for doc in DOCS for b in blocks(doc) if b.kind == "python"]
+    assert len(found) >= 3  # api.md: the overview, composing motions, retarget and ⊖/⊕
+    script = "import sys\nfor where, body in BLOCKS:\n    exec(compile(body, where, 'exec'), {'__name__': '__docs__'})\n"
+    program = f"BLOCKS = {[(where(b), b.body) for b in found]!r}\n{script}"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    done = subprocess.run([sys.executable, "-c", program], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+
+
 def test_the_conventions_are_followed_by_the_docs_themselves():
     """The test finds what it should: the README's example, cli.md's three outputs."""
     readme = [b for b in blocks(ROOT / "README.md") if b.kind == "vh"]

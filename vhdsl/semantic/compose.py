@@ -20,6 +20,7 @@ import numpy as np
 
 from vhdsl.diagnostics import Label, diagnostic
 from vhdsl.diagnostics.suggest import did_you_mean
+from vhdsl.semantic.repeated import given_twice
 from vhdsl.semantic import units
 from vhdsl.semantic.model import Composition, Motion, Skeleton
 from vhdsl.semantic.constraints import CONSTRAINT_NODES, build_constraints
@@ -127,7 +128,8 @@ class CompositionBuilder:
         self.scope = Scope({name: units.Value(value, skeleton.param_kinds[name]) for name, value in skeleton.params.items()})
         froms = [item for item in decl.items if isinstance(item, ast.FromDecl)]
         for extra in froms[1:]:
-            self.error("VH106", "`from` is given twice", extra.span, labels=[Label(froms[0].span, "first given here")], help="keep one of them")
+            self.failed = True
+            self.report(given_twice("from", extra.span, froms[0].span))
         constraints = [item for item in decl.items if isinstance(item, CONSTRAINT_NODES)]
         for item in decl.items:
             if isinstance(item, ast.RateDecl) and constraints:

@@ -15,6 +15,7 @@ import numpy as np
 
 from vhdsl.diagnostics import Label, diagnostic
 from vhdsl.diagnostics.suggest import did_you_mean
+from vhdsl.semantic.repeated import given_twice
 from vhdsl.semantic import units
 from vhdsl.semantic.model import Constraint, Motion, Skeleton
 from vhdsl.semantic.units import ANGLE, CYCLE, LENGTH, NONE, TIME, Scope
@@ -218,15 +219,7 @@ class ConstraintBuilder:
         for option in options:
             if isinstance(option, ast.WeightOption):
                 if weight_node is not None:
-                    self.report(
-                        diagnostic(
-                            "VH106",
-                            "`weight` is given twice",
-                            option.span,
-                            labels=[Label(weight_node.span, "first given here")],
-                            help="keep one of them",
-                        )
-                    )
+                    self.report(given_twice("weight", option.span, weight_node.span))
                     ok = False
                     continue
                 weight_node = option
@@ -242,7 +235,7 @@ class ConstraintBuilder:
             out["moving_span"] = option.span if "moving_span" not in out else out["moving_span"].to(option.span)
             if option.kind == "body":
                 if body is not None:
-                    self.report(diagnostic("VH106", "`moving body` is given twice", option.span, labels=[Label(body.span, "first given here")], help="keep one of them"))
+                    self.report(given_twice("moving body", option.span, body.span))
                     ok = False
                 body = option
                 out["root_translation"] = option.root_translation

@@ -18,6 +18,7 @@ from vhdsl.semantic import units
 from vhdsl.semantic.constraints import CONSTRAINT_NODES, build_constraints
 from vhdsl.semantic.model import Key, Motion, Skeleton
 from vhdsl.diagnostics.suggest import did_you_mean
+from vhdsl.semantic.repeated import given_twice
 from vhdsl.semantic.units import ANGLE, CYCLE, FREQUENCY, LENGTH, TIME, EvalError, Scope
 from vhdsl.source import SourceFile, Span
 from vhdsl.syntax import ast
@@ -108,15 +109,7 @@ class MotionBuilder:
                 keys.append(item)
             elif type(item) in settings:
                 keyword = type(item).__name__.removesuffix("Decl").lower()
-                self.report(
-                    diagnostic(
-                        "VH106",
-                        f"`{keyword}` is given twice",
-                        item.span,
-                        labels=[Label(settings[type(item)].span, "first given here")],
-                        help="keep one of them",
-                    )
-                )
+                self.report(given_twice(keyword, item.span, settings[type(item)].span))
             else:
                 settings[type(item)] = item
         duration = None

@@ -19,6 +19,7 @@ from vhdsl.diagnostics import Diagnostic, Label, diagnostic
 from vhdsl.semantic import units
 from vhdsl.semantic.model import AXES, MAX_JOINT_DEPTH, Dof, Joint, Segment, Site, Skeleton
 from vhdsl.diagnostics.suggest import Suggester, did_you_mean
+from vhdsl.semantic.repeated import given_twice
 from vhdsl.semantic.units import ANGLE, LENGTH, MASS, NONE, Scope, Value
 from vhdsl.source import Span
 from vhdsl.syntax import ast
@@ -310,16 +311,7 @@ class SkeletonBuilder:
 
     def _duplicate_property(self, item: ast.Node, first: ast.Node) -> None:
         keyword = item.name if isinstance(item, ast.DhParam) else type(item).__name__.removesuffix("Decl").lower()
-        self.report(
-            diagnostic(
-                "VH106",
-                f"`{keyword}` is given twice",
-                item.span,
-                label="again here",
-                labels=[Label(first.span, "first given here")],
-                help="keep one of them",
-            )
-        )
+        self.report(given_twice(keyword, item.span, first.span))
 
     def joint(self, decl: ast.JointDecl) -> tuple[Joint, ast.Node | None]:
         """A joint with everything but an `at end` offset resolved; returns the
