@@ -158,3 +158,55 @@ def test_a_mapped_robot_keeps_the_plant(tmp_path):
 def test_a_pair_naming_nothing_is_an_error():
     codes, _ = _codes(ROBOT + "motion robot of Robot { from retarget(swing, hip_l = l_hipp) }\n")
     assert "VH101" in codes
+
+
+DEEPER = """use humanoid
+use hanim_loa1
+use "walk.vh"
+
+motion walk_planted of Humanoid {
+    from walk
+
+    plant l_talocrural from 60 % to 90 %
+}
+
+motion twice_slow of HAnimLOA1 {
+    from retarget(walk_planted repeat 2 speed 50 %, l_metatarsophalangeal_2 = l_midtarsal)
+}
+
+motion mirrored of HAnimLOA1 {
+    from retarget(mirror walk_planted, l_metatarsophalangeal_2 = l_midtarsal)
+}
+"""
+
+
+def test_constraints_inside_a_deeper_expression_are_carried_over(tmp_path):
+    (tmp_path / "walk.vh").write_text((ROOT / "examples" / "walk.vh").read_text(encoding="utf-8"), encoding="utf-8")
+    (tmp_path / "main.vh").write_text(DEEPER, encoding="utf-8")
+    program, diagnostics, _ = analyze_text(DEEPER, str(tmp_path / "main.vh"))
+    # Through speed and repeat: carried. Through mirror: said, as a warning.
+    found = [d for d in diagnostics if d.code == "VH438"]
+    assert len(found) == 1 and "mirror" in found[0].message and found[0].labels
+    model = vhdsl.load(tmp_path / "main.vh")
+    walk = model.motion("walk_planted")
+    solved = _inner(model.motion("twice_slow"))
+    plants = [c for c in solved.constraints if c.kind == "plant"]
+    d = walk.duration
+    # 60-90 % of each of the two cycles, played at half speed: twice the times.
+    expected = sorted((2 * (k * d + 0.6 * d), 2 * (k * d + 0.9 * d)) for k in range(2))
+    assert np.allclose(sorted((c.start, c.end) for c in plants), expected)
+    assert all(c.target == "l_talocrural" for c in plants)
+    motion = model.motion("twice_slow")
+    sk = motion.skeleton
+    times = np.arange(0.0, motion.duration + 1e-9, 0.01)
+    fk = sk.forward(motion.values_at(times))
+    unsolved = sk.forward(solved.base.values_at(times))
+    j = sk.joint_index("l_talocrural")
+    drift = 0.0
+    for c in plants:
+        inside = (times >= c.start - 1e-9) & (times <= c.end + 1e-9)
+        p = fk.positions[inside, j]
+        assert np.linalg.norm(p - p[0], axis=1).max() <= 1e-4
+        p0 = unsolved.positions[inside, j]
+        drift = max(drift, np.linalg.norm(p0 - p0[0], axis=1).max())
+    assert drift > 1e-3  # unsolved on LOA-1 the ankle slides: the plants were solved again

@@ -118,6 +118,11 @@ _TABLE = [
          "## Why\nThe constraints are solved again on the target skeleton; one that names nothing there would be dropped silently.\n"
          "## Example\n```vh\nmotion walk_robot of Robot { from retarget(walk_planted) }   // Robot has no `l_talocrural`\n```\n"
          "## Fix\nMap the name: `retarget(walk_planted, ankle_l = l_talocrural)` (TARGET = SOURCE)."),
+    Code("VH438", "constraint.not-carried", W, "constraints inside a retargeted expression that retarget cannot carry over",
+         "## What it does\nReports a `retarget(EXPR)` where a constrained motion sits inside EXPR under an operation that retarget cannot move its constraints through: `mirror`, `offset`, or an operation of several motions (`then`, `blend`, `layer`, `mask`). Constraints under `speed`, `reverse`, `trim` and `repeat` (and a derived motion's own) are carried over, their intervals moved with the time.\n"
+         "## Why\nThe motion is moved onto another skeleton without them, so what they held (a planted foot) no longer holds there.\n"
+         "## Example\n```vh\nmotion robot_walk of Robot { from retarget(mirror walk_planted) }\n```\n"
+         "## Fix\nRetarget the constrained motion and compose the result (`mirror retarget(walk_planted)` in a motion of the target), or add the constraints to the retargeted motion."),
     # -- formats in and out
     # -- import of BVH (VH601-VH629)
     Code("VH601", "import.bvh-syntax", E, "a BVH hierarchy with something BVH does not allow at that point"),

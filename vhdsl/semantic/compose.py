@@ -350,8 +350,9 @@ class CompositionBuilder:
 
     def _RetargetExpr(self, node: ast.RetargetExpr) -> Composition | None:
         """``retarget(M, T = S, ...)``: M's skeleton is the source; joints and sites of
-        one name correspond, each pair maps target T to source S. The constraints of a
-        motion named directly are carried over by the map (and solved again)."""
+        one name correspond, each pair maps target T to source S. The constraints held
+        inside M are carried over by the map (and solved again), through the operations
+        :meth:`_carried` can move them through."""
         target = self.skeleton
         refs = references(node.motion)
         first = self.motions.get(refs[0].name.value) if refs else None
@@ -387,13 +388,81 @@ class CompositionBuilder:
         joints = {t: s for t, s in pairs.items() if t in joint_names and source.joint(s) is not None}
         sites = {t: s for t, s in pairs.items() if t not in joint_names}
         (a,) = operands
+        carried, dropped = self._carried(a)
+        for part in dropped:
+            self.report(
+                diagnostic(
+                    "VH438",
+                    f"the constraints inside this `{part.operation}` are not carried over to `{target.name}`",
+                    node.span,
+                    labels=[Label(part.span, f"constraints inside `{part.operation}`")],
+                    help="retarget the constrained motion itself and compose the result, e.g. `mirror retarget(M)`, or constrain the retargeted motion again",
+                )
+            )
         constraints = []
-        if a.operation == "motion" and a.motion.constraints:
-            constraints = self._mapped_constraints(a.motion.constraints, pairs, node)
+        if carried:
+            constraints = self._mapped_constraints(carried, pairs, node)
             if constraints is None:
                 return None
         options = {"source": source.name, "joints": joints, "sites": sites, "constraints": constraints}
         return Composition("retarget", node.span, [a], options=options, duration=a.duration, loop=a.loop)
+
+    def _carried(self, a: Composition) -> tuple[list, list[Composition]]:
+        """The constraints held inside expression ``a``, in ``a``'s own timeline:
+        (constraints, the sub-expressions whose constraints could not be carried).
+        A named motion gives its own constraints (and those of what it is made of);
+        `speed`, `reverse`, `trim` and `repeat` move their operand's intervals with
+        the time (a `repeat` with a stride only carries what the stride does not
+        move: plants, floors and reaches relative to a joint); `mirror`, `offset`
+        and the operations of several operands (sequence, blend, layer, mask) carry
+        none, and retarget says so (VH438)."""
+        import dataclasses
+
+        def shifted(c, start, end):
+            return dataclasses.replace(c, start=float(start), end=float(end))
+
+        if a.operation == "motion":
+            motion = a.motion
+            own = list(motion.constraints or [])
+            inner, dropped = ([], [])
+            if getattr(motion, "composition", None) is not None:
+                inner, dropped = self._carried(motion.composition)
+            return inner + own, dropped
+        if a.operation not in ("speed", "reverse", "trim", "repeat"):
+            held, _ = self._carried_any(a)
+            return [], [a] if held else []
+        (operand,) = a.operands
+        inner, dropped = self._carried(operand)
+        d = operand.duration
+        out = []
+        if a.operation == "speed":
+            f = a.options["factor"]
+            out = [shifted(c, c.start / f, c.end / f) for c in inner]
+        elif a.operation == "reverse":
+            out = [shifted(c, d - c.end, d - c.start) for c in inner]
+        elif a.operation == "trim":
+            lo, hi = a.options["start"], a.options["end"]
+            copies = range(int(np.floor(lo / d)) if operand.loop and d > 0 else 0, (int(np.ceil(hi / d)) + 1) if operand.loop and d > 0 else 1)
+            for k in copies:
+                for c in inner:
+                    s, e = max(c.start + k * d, lo), min(c.end + k * d, hi)
+                    if s <= e:
+                        out.append(shifted(c, s - lo, e - lo))
+        else:  # repeat
+            moved_by_stride = a.options.get("stride") is not None
+            for c in inner:
+                if moved_by_stride and c.kind in ("reach", "pin") and c.anchor is None:
+                    dropped.append(a)
+                    continue
+                out.extend(shifted(c, c.start + k * d, c.end + k * d) for k in range(a.options["count"]))
+        return out, dropped
+
+    def _carried_any(self, a: Composition) -> tuple[bool, None]:
+        """Whether any motion inside ``a`` holds constraints."""
+        if a.operation == "motion":
+            m = a.motion
+            return bool(m.constraints) or (getattr(m, "composition", None) is not None and self._carried_any(m.composition)[0]), None
+        return any(self._carried_any(o)[0] for o in a.operands), None
 
     def _mapped_constraints(self, constraints, pairs: dict[str, str], node):
         """The source motion's constraints with every name replaced by its image on the
