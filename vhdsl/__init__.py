@@ -87,16 +87,16 @@ def load(path: str | os.PathLike[str], params: Mapping[str, ParamValue] | None =
 
 def _analyze(path, params):
     """(Program, diagnostics, sources), or the right exception."""
-    from pathlib import Path
-
     from vhdsl.diagnostics.codes import cannot_read
     from vhdsl.diagnostics.model import CompileError, SourceNotFoundError
     from vhdsl.semantic import analyze_file
+    from vhdsl.source import unreadable
 
     shown = os.fspath(path)
-    if not Path(shown).is_file():
-        problem = cannot_read(shown, IsADirectoryError() if Path(shown).is_dir() else None)
-        if Path(shown).is_dir():
+    error = unreadable(shown)
+    if error is not None:
+        problem = cannot_read(shown, error)
+        if not isinstance(error, FileNotFoundError):
             raise CompileError([problem])
         raise SourceNotFoundError(shown, [problem])
     program, diagnostics, sources = analyze_file(shown, _overrides(params))

@@ -159,11 +159,10 @@ def find_files(paths: list[str]):
     configuration (its ``exclude`` globs and ``respect-gitignore``), so that `check`,
     `compile` and `fmt` read the files `lint` would. A broken configuration is a
     UsageError (exit 2)."""
-    from pathlib import Path
-
     from vhdsl.discovery import collect_files
+    from vhdsl.source import is_folder
 
-    if not any(p != STDIN and Path(p).is_dir() for p in paths):
+    if not any(p != STDIN and is_folder(p) for p in paths):
         return collect_files(paths)
     from vhdsl.rules.config import ConfigError, ConfigFinder
 
@@ -178,18 +177,18 @@ def analyze_path(path: str, params, stdin: tuple[str, str] | None = None, import
     ``-`` is standard input, given as ``stdin`` = (name, text). ``import_options``
     (:class:`vhdsl.importers.ImportOptions`) apply to every foreign file read: the
     file itself when it is a .bvh, and any used one."""
-    from pathlib import Path
-
     from vhdsl.diagnostics.codes import cannot_read
     from vhdsl.semantic import analyze_file
+    from vhdsl.source import unreadable
 
     if path == STDIN:
         from vhdsl.semantic import analyze_text
 
         name, text = stdin if stdin is not None else ("<stdin>", "")
         return _solved(*analyze_text(text, name, params, import_options))
-    if not Path(path).is_file():
-        return None, [cannot_read(path, IsADirectoryError() if Path(path).is_dir() else None)], {}
+    problem = unreadable(path)
+    if problem is not None:
+        return None, [cannot_read(path, problem)], {}
     return _solved(*analyze_file(path, params, import_options))
 
 

@@ -25,6 +25,7 @@ from typing import Callable
 
 from vhdsl.diagnostics.codes import cannot_read
 from vhdsl.diagnostics.model import Diagnostic
+from vhdsl.source import unreadable
 
 SKIPPED_FOLDERS = {"node_modules", "__pycache__"}
 STDIN = "-"
@@ -201,12 +202,13 @@ def collect_files(paths: list[str], skip: Skip | None = None, gitignore=True, in
                 files.append(STDIN)
             continue
         path = Path(raw)
-        if path.is_dir():
+        error = unreadable(path)
+        if isinstance(error, IsADirectoryError):
             respect = gitignore(path) if callable(gitignore) else gitignore
             for file in walk(path, skip, respect, include):
                 add(file, str(file))
-        elif path.is_file():
+        elif error is None:
             add(path, raw)
         else:
-            problems.append(cannot_read(raw))
+            problems.append(cannot_read(raw, error))
     return files, problems

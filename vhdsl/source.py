@@ -36,6 +36,31 @@ def printable_path(path: str) -> str:
     return "".join(out)
 
 
+def unreadable(path: str | Path) -> OSError | None:
+    """None when ``path`` names a regular file; otherwise why it cannot be read as one:
+    :class:`IsADirectoryError` for a folder, :class:`FileNotFoundError` for nothing
+    there, or the system's own error (a name longer than the system allows, a
+    component that is not a folder) — never raised, so that every command turns it
+    into its one "cannot read" diagnostic."""
+    try:
+        target = Path(path)
+        if target.is_file():
+            return None
+        if target.is_dir():
+            return IsADirectoryError(21, "Is a directory", str(path))
+        return FileNotFoundError(2, "No such file or directory", str(path))
+    except OSError as error:
+        return error
+    except ValueError:  # an embedded NUL: no file can have that name
+        return FileNotFoundError(2, "No such file or directory", str(path))
+
+
+def is_folder(path: str | Path) -> bool:
+    """Whether ``path`` names a folder; False (not an OSError) where the system cannot
+    look, as :func:`unreadable` says why."""
+    return isinstance(unreadable(path), IsADirectoryError)
+
+
 class Span(NamedTuple):
     """Half-open byte range ``[start, end)`` in the file ``path``.
 

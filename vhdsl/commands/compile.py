@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 
 from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, check_fps, load_model, model_arguments, parse_params, print_diagnostics, read_stdin, stdin_argument
+from vhdsl.source import is_folder
 
 
 def register(sub) -> None:
@@ -44,7 +45,7 @@ def run(args) -> int:
 
     params = parse_params(args.param)
     check_fps(args.fps, wording="a positive number")
-    folder = args.file != STDIN and Path(args.file).is_dir()
+    folder = args.file != STDIN and is_folder(args.file)
     if folder:
         # Like `vhc lint FOLDER`: every *.vh below it, each to OUT/<its path><suffix>.
         if args.output == STDIN:
@@ -127,7 +128,7 @@ def _compile_steps(args, path: str, output: str, target: str, params, stdin, pro
             **({"unit": args.unit} if target == "bvh" else {}),
         )
     except SelectionError as error:
-        if Path(args.file).is_dir():  # one file of a folder: report it, go on with the rest
+        if is_folder(args.file):  # one file of a folder: report it, go on with the rest
             with progress.paused():
                 sys.stderr.write(f"vhc: {path}: {error}\n")
             return EXIT_ERRORS
@@ -145,7 +146,7 @@ def _compile_steps(args, path: str, output: str, target: str, params, stdin, pro
     from vhdsl.files import write_output
 
     try:
-        if Path(args.file).is_dir():  # a folder compiles into a tree that may not exist yet
+        if is_folder(args.file):  # a folder compiles into a tree that may not exist yet
             Path(output).parent.mkdir(parents=True, exist_ok=True)
         write_output(output, data, inputs=[path, *model.sources])
     except OSError as error:
@@ -159,7 +160,7 @@ def _compile_steps(args, path: str, output: str, target: str, params, stdin, pro
     progress.step()
     if output == STDIN:
         return EXIT_OK
-    if args.format == "text" and not Path(args.file).is_dir():
+    if args.format == "text" and not is_folder(args.file):
         with progress.paused():
             sys.stderr.write(f"vhc: wrote {output} ({target})\n")
     return EXIT_OK

@@ -19,6 +19,7 @@ from pathlib import Path
 
 from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, print_diagnostics, read_source
 from vhdsl.files import write_atomic
+from vhdsl.source import is_folder
 
 
 def register(sub) -> None:
@@ -123,7 +124,7 @@ def expand(paths: list[str]) -> list[str]:
 
     out: list[str] = []
     for path in paths:
-        if path != "-" and Path(path).is_dir():
+        if path != "-" and is_folder(path):
             out.extend(find_files([path])[0])
         else:
             out.append(path)

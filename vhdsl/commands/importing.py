@@ -38,12 +38,15 @@ def run(args) -> int:
 
     from vhdsl.diagnostics import diagnostic
     from vhdsl.importers import canonical, import_text, is_foreign
+    from vhdsl.source import unreadable
 
     if not is_foreign(args.file):
         raise UsageError(f"`{args.file}` is not a file vhc imports (it reads .bvh, .x3d, .x3dv, .wrl, .wrl.gz)")
-    if not Path(args.file).is_file():
-        why = "is a folder" if Path(args.file).is_dir() else "does not exist"
-        print_diagnostics([diagnostic("VH901", f"cannot read `{args.file}`: it {why}", None)], {}, args.format)
+    problem = unreadable(args.file)
+    if problem is not None:
+        from vhdsl.diagnostics.codes import cannot_read
+
+        print_diagnostics([cannot_read(args.file, problem)], {}, args.format)
         return EXIT_FAILURE
     from vhdsl.progress import Progress
 

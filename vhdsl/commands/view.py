@@ -45,10 +45,13 @@ def run(args) -> int:
             "text",
         )
         return EXIT_FAILURE
-    if not Path(args.file).is_file():
-        from vhdsl.diagnostics import diagnostic
+    from vhdsl.source import unreadable
 
-        print_diagnostics([diagnostic("VH901", f"cannot read `{args.file}`: it does not exist", None)], {}, "text")
+    problem = unreadable(args.file)
+    if problem is not None:
+        from vhdsl.diagnostics.codes import cannot_read
+
+        print_diagnostics([cannot_read(args.file, problem)], {}, "text")
         return EXIT_FAILURE
 
     from vhdsl.viewer.server import Viewer, serve

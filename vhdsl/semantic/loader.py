@@ -300,7 +300,7 @@ class Loader:
                     )
                     return None
             display = os.path.relpath(target) if not Path(decl.path).is_absolute() else decl.path
-            if not target.is_file():
+            if not _is_file(target):
                 self.report(
                     diagnostic(
                         "VH113",
@@ -314,7 +314,7 @@ class Loader:
             target = None
             for folder in module_search_path():
                 candidate = folder.joinpath(*decl.module.split(".")).with_suffix(".vh")
-                if candidate.is_file():
+                if _is_file(candidate):
                     target = candidate.resolve()
                     break
             if target is None:
@@ -361,6 +361,16 @@ def visible_failed(module: ast.Module, loaded: LoadedModule, visible) -> set[str
     skipped silently, since their skeleton's errors are already reported."""
     declared = {i.name.value for i in module.items if isinstance(i, ast.SkeletonDecl)}
     return declared - set(loaded.skeletons) - set(visible)
+
+
+def _is_file(path: Path) -> bool:
+    """Whether ``path`` is a regular file; False where the system cannot even look
+    (a name longer than the system allows, a component that is not a folder): a `use`
+    the input wrote is then a file that does not exist, not an OSError."""
+    try:
+        return path.is_file()
+    except (OSError, ValueError):
+        return False
 
 
 def _inside(path: Path, folder: Path) -> bool:
