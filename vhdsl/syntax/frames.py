@@ -1,28 +1,28 @@
 """Reading the dense frame table ``{| ... |}`` with numpy.
 
 The table reaches the parser as one token; this module turns its text into a
-(rows, columns) float64 array in one numpy call (``np.fromstring(text, sep=" ")``,
-numpy's C parser: the table's text is never split into a Python string per value)
-and checks the rows' lengths with one pass over its bytes (:func:`values_per_line`).
-Only when either fails does it walk the rows in Python, to point the diagnostic at
-the first bad row or number.
+(rows, columns) float64 array with :func:`vhdsl.syntax.decimals.read_decimals` (a
+vectorised decimal parser over the text's bytes, bit for bit ``float()``; the table's
+text is never split into a Python string per value), which also counts the values of
+each row. Only when a value is not a number, or the rows differ in length, does it
+walk the rows in Python, to point the diagnostic at the first bad row or number.
 """
 
 from __future__ import annotations
 
 import re
-import warnings
 
 import numpy as np
 
 from vhdsl.diagnostics import Diagnostic, diagnostic
 from vhdsl.source import SourceFile, Span
+from vhdsl.syntax.decimals import read_decimals
 
 _NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$", re.ASCII)
 # What a table may hold: ASCII digits, signs, points, exponents and ASCII white space.
 # Python's float() also takes `1_0`, other scripts' digits and `inf`, and str.split()
 # splits at Unicode spaces; the language takes none of them (docs/language.md).
-_TABLE_TEXT = re.compile(r"[0-9eE.+\- \t\r\n\f\v]*")
+_TABLE_BYTES = b"0123456789eE.+- \t\r\n\f\v"
 _WORD = re.compile(r"[^ \t\r\n\f\v]+")
 _LINE = re.compile(r"[^\r\n]*(?:\r\n?|\n|$)")
 
@@ -34,41 +34,21 @@ def read_frame_table(source: SourceFile, start_char: int, token: str) -> tuple[n
     ``(empty, diagnostic)`` naming the first malformed row.
     """
     body = token[2:-2]
-    if not (body.isascii() and _TABLE_TEXT.fullmatch(body)):
+    data = body.encode("ascii") if body.isascii() else None
+    if data is None or data.translate(None, _TABLE_BYTES):
         return np.empty((0, 0)), _locate_bad_number(source, start_char + 2, body)
-    counts = _values_per_line(body)
+    read = read_decimals(data)
+    if read is None:
+        return np.empty((0, 0)), _locate_bad_number(source, start_char + 2, body)
+    flat, counts = read
     if counts.size == 0:
         return np.empty((0, 0)), None
-    flat = _parse_numbers(body)
-    if flat is None or flat.size != counts.sum():
-        return np.empty((0, 0)), _locate_bad_number(source, start_char + 2, body)
     columns = int(counts[0])
     if not (counts == columns).all():
         return np.empty((0, 0)), _locate_ragged_row(source, start_char + 2, body)
     if not np.isfinite(flat).all():
         return np.empty((0, 0)), _locate_bad_number(source, start_char + 2, body, finite=True)
     return flat.reshape(len(counts), columns), None
-
-
-def _parse_numbers(body: str) -> np.ndarray | None:
-    """Every number of ``body`` (white-space separated, already known to hold only
-    the table's characters and at least one value), or None when one of them is not a
-    number. numpy's text parser reads a number as C's strtod does — within the
-    table's characters exactly the language's numbers — and insists on white space
-    after each, so ``1.2.3``, ``1e``, ``+``, ``.``, ``--1`` or ``1-2`` stop it: it
-    warns that the text could not be read to its end (a DeprecationWarning today, an
-    error in later numpy), and either is None here."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        try:
-            return np.fromstring(body, dtype=np.float64, sep=" ")
-        except (ValueError, DeprecationWarning):
-            return None
-
-
-def _values_per_line(body: str) -> np.ndarray:
-    """How many values each non-blank line holds (see :func:`values_per_line`)."""
-    return values_per_line(body.encode("ascii", errors="replace"))[0]
 
 
 def values_per_line(data: bytes) -> tuple[np.ndarray, np.ndarray]:
