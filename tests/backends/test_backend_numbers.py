@@ -47,3 +47,42 @@ def test_general_and_length_decimals():
     assert length_decimals(1.75) == 6
     assert length_decimals(1.0) == 6
     assert length_decimals(0.01) == 8
+
+
+@pytest.mark.parametrize("places", [0, 1, 2, 4, 5, 6, 7, 8])
+def test_values_with_few_places_written_with_many_are_the_same_text(places, monkeypatch):
+    """A chunk whose values all have at most `places` decimals is written with fewer
+    digit columns (numbers._fewer_decimals): the text must be what Python writes at
+    the decimals asked. Mixed chunks (the first values short, later ones long, and the
+    reverse) must fall back to the full decimals."""
+    from vhdsl.backends import numbers
+
+    rng = np.random.default_rng(places)
+    short = np.round(rng.normal(size=3 * numbers.CHUNK) * 10.0 ** rng.integers(-3, 4, size=3 * numbers.CHUNK), places)
+    short[::97] = 0.0
+    short[1::89] *= -1.0
+    # radians and back, as a table read in degrees is written again: not exact doubles
+    short = np.degrees(np.radians(short))
+    long = rng.normal(size=3 * numbers.CHUNK)
+    mixed = np.concatenate([short[:100], long[:50], long[50:100], short[100:200]])
+    tail = np.concatenate([short[: numbers.CHUNK - 10], long[:30]])  # the sample passes, the chunk does not
+    chosen = []
+    real = numbers._fewer_decimals
+
+    def spy(v, decimals, scaled):
+        chosen.append(real(v, decimals, scaled)[0])
+        return real(v, decimals, scaled)
+
+    monkeypatch.setattr(numbers, "_fewer_decimals", spy)
+    for values in (short, mixed, tail):
+        for decimals in (10, 12):
+            chosen.clear()
+            rounded = np.rint(values * 10.0**decimals) / 10.0**decimals
+            assert fixed(values, decimals).split(" ") == [reference(x, decimals) for x in rounded]
+            # the short table is written with fewer columns (the least even count >= places;
+            # at 12 decimals the values in the thousands are not exact to the 12th place,
+            # so those chunks keep their 12), the mixed ones are not
+            if values is not short:
+                assert chosen == [decimals] * len(chosen), chosen
+            elif decimals == 10:
+                assert chosen == [places + places % 2] * 3, chosen

@@ -175,9 +175,12 @@ def format_table(values: np.ndarray) -> str:
         return "\n" * values.shape[0]
     flat = np.ascontiguousarray(values).ravel()
     text = numbers.fixed(flat, DECIMALS, group=values.shape[1], sep=" ", group_sep="\n")
+    # Rounding to DECIMALS moves a value by at most 0.5e-10, more than 1e-9 of it only
+    # when |v| < 0.05: only those few are looked at.
+    small = np.flatnonzero(np.abs(flat) < 0.05)
     scale = 10.0**DECIMALS
-    rounded = np.rint(flat * scale) / scale
-    loose = np.flatnonzero(np.abs(rounded - flat) > 1e-9 * np.abs(flat))
+    tiny = flat[small]
+    loose = small[np.abs(np.rint(tiny * scale) / scale - tiny) > 1e-9 * np.abs(tiny)]
     if loose.size:
         cells = text.replace("\n", " ").split(" ")
         for i in loose.tolist():

@@ -186,6 +186,7 @@ def _fixed_chunk(v: np.ndarray, decimals: int, seps: tuple[bytes, bytes, bytes],
     scaled = np.rint(v * float(10**decimals))
     if np.abs(scaled).max() >= 9.0e15:  # beyond exact int64 digit extraction: rare, slow path
         return _fixed_slow(v, decimals, list(seps), group, line_groups, 0)
+    decimals, scaled = _fewer_decimals(v, decimals, scaled)
     s = scaled.astype(np.int64)
     a = np.abs(s)
     integer = a // _P10[decimals] if decimals else a
@@ -237,6 +238,33 @@ def _fixed_chunk(v: np.ndarray, decimals: int, seps: tuple[bytes, bytes, bytes],
         key += np.resize(pattern, n)
     keep = np.take(keep_rows, key).view(np.bool_)
     return filled.view(np.uint8)[keep].tobytes()
+
+
+#: Fewer decimals tried for a chunk, fewest first (each saves digit columns).
+_FEWER = (0, 2, 4, 6, 8)
+_SAMPLE = 64
+
+
+def _fewer_decimals(v: np.ndarray, decimals: int, scaled: np.ndarray) -> tuple[int, np.ndarray]:
+    """(d, v rounded to d decimals and scaled) for the fewest d of :data:`_FEWER`
+    below ``decimals`` at which every value of the chunk is the same number —
+    ``rint(v·10^d)·10^(decimals−d) == rint(v·10^decimals)`` exactly (all below 2^53)
+    — else (``decimals``, ``scaled``). The text is then the same (the dropped places
+    are trailing zeros, which :func:`fixed` never writes), with fewer digit columns
+    to fill and select: a capture table imported with 4–6 decimals and written with
+    10 (BVH) costs little more than at its own precision. The first values are tried
+    before the whole chunk, so text with all its decimals pays almost nothing."""
+    for d in _FEWER:
+        if d >= decimals:
+            break
+        factor, back = float(10**d), float(10 ** (decimals - d))
+        head = scaled[:_SAMPLE]
+        if not (np.rint(v[:_SAMPLE] * factor) * back == head).all():
+            continue
+        fewer = np.rint(v * factor)
+        if (fewer * back == scaled).all():
+            return d, fewer
+    return decimals, scaled
 
 
 def _fixed_slow(v, decimals, seps, group, line_groups, start) -> bytes:
