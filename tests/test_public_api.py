@@ -89,6 +89,8 @@ def test_mypy_sees_the_return_types(tmp_path):
         "reveal_type(vhdsl.parse('use humanoid'))\n"
         "try:\n    vhdsl.load('x.vh')\nexcept vhdsl.CompileError as error:\n    reveal_type(error.diagnostics)\n"
         "bad: int = vhdsl.load('walk.vh')\n"
+        "reveal_type(vhdsl.load('capture.bvh', unit='m', lenient=True))\n"
+        "vhdsl.load('capture.bvh', unit='meters')\n"
     )
     result = subprocess.run(
         [sys.executable, "-m", "mypy", "--follow-imports=silent", "--no-incremental", "--cache-dir", str(tmp_path / "cache"), str(script)],
@@ -105,4 +107,7 @@ def test_mypy_sees_the_return_types(tmp_path):
     assert 'Revealed type is "vhdsl.syntax.ast.Module"' in out, out
     assert 'Revealed type is "list[vhdsl.diagnostics.model.Diagnostic]"' in out or 'builtins.list[vhdsl.diagnostics.model.Diagnostic]' in out, out
     assert 'Incompatible types in assignment (expression has type "Model", variable has type "int")' in out, out
-    assert result.returncode == 1  # the one deliberate error above
+    # the import options are typed: a unit out of the four is an error before it runs
+    assert 'Argument "unit" to "load" has incompatible type "Literal[\'meters\']"' in out, out
+    assert out.count('Revealed type is "vhdsl.ir.model.Model"') == 2, out
+    assert result.returncode == 1  # the deliberate errors above

@@ -116,3 +116,60 @@ def test_the_unit_of_a_written_bvh(tmp_path, capsys):
     fk = {u: fk_positions(capsys, tmp_path / f"walk_{u}.bvh", "--unit", u) for u in tables}
     np.testing.assert_allclose(fk["mm"], fk["cm"], rtol=0, atol=1e-9)
     np.testing.assert_allclose(fk["m"], fk["cm"], rtol=0, atol=1e-9)
+
+
+# ---- the public API takes the same options: vhdsl.load / vhdsl.check(unit=, lenient=)
+
+
+def _same_model(a, b) -> None:
+    sa, sb = a.skeleton(), b.skeleton()
+    assert sa.joint_names == sb.joint_names and sa.dof_names == sb.dof_names
+    np.testing.assert_array_equal(sa.offsets, sb.offsets)
+    ma, mb = a.motion(a.motion_names[0]), b.motion(b.motion_names[0])
+    times = np.linspace(0, ma.duration, 7)
+    np.testing.assert_array_equal(ma.sample(times=times).values, mb.sample(times=times).values)
+
+
+@pytest.mark.parametrize("unit", ["m", "in"])
+def test_load_with_a_unit_is_the_model_of_the_vh_imported_in_it(unit, tmp_path):
+    import vhdsl
+    from vhdsl.importers import ImportOptions, import_text
+
+    text, _, _ = import_text(CMU, ImportOptions(unit=unit))
+    vh = tmp_path / "imported.vh"
+    vh.write_text(text, encoding="utf-8")
+    direct = vhdsl.load(CMU, unit=unit)
+    _same_model(direct, vhdsl.load(vh))
+    # and the unit really applies: the figure is (1 unit / 1 cm) times the default one
+    default = vhdsl.load(CMU)
+    ratio = {"m": 100.0, "in": 2.54}[unit]
+    np.testing.assert_allclose(direct.skeleton().offsets, ratio * default.skeleton().offsets, rtol=1e-12)
+    assert vhdsl.check(CMU, unit=unit).skeletons.keys() == vhdsl.check(vh).skeletons.keys()
+
+
+def test_load_lenient_reads_a_short_frame_count_with_a_warning(tmp_path):
+    import vhdsl
+
+    path = tmp_path / "short.bvh"
+    path.write_text(SHORT, encoding="utf-8")
+    with pytest.raises(vhdsl.CompileError) as refused:
+        vhdsl.load(path)
+    assert "VH606" in {d.code for d in refused.value.diagnostics}
+    model = vhdsl.load(path, lenient=True)
+    warning = [d for d in model.diagnostics if d.code == "VH606"]
+    assert warning and "2" in warning[0].message and "3" in warning[0].message
+    assert model.motion(model.motion_names[0]).tracks[0].times.shape == (3,)
+    assert vhdsl.check(path, lenient=True) is not None
+
+
+@pytest.mark.parametrize("options", [{"unit": "meters"}, {"unit": "CM"}, {"unit": 1.0}, {"lenient": "yes"}, {"lenient": 1}])
+def test_an_option_out_of_its_choices_is_a_compile_error_naming_it(options):
+    import vhdsl
+
+    for call in (vhdsl.load, vhdsl.check):
+        with pytest.raises(vhdsl.CompileError) as refused:
+            call(CMU, **options)
+        (problem,) = refused.value.diagnostics
+        name, value = next(iter(options.items()))
+        assert problem.code == "VH614" and name in problem.message and repr(value) in problem.message
+        assert problem.help and ("\"cm\"" in problem.help if name == "unit" else "lenient" in problem.help)

@@ -186,7 +186,20 @@ def test_vh740_has_help(tmp_path, capsys):
     assert found and all(d.get("help") for d in found)
 
 
-TRIGGERED_BY_TESTS_ABOVE = {"VH720", "VH740", "VH902", "VH940"}
+def test_vh614_has_help(tmp_path):
+    """An import option of the API out of its choices (the command line's --unit is
+    held to its choices by argparse)."""
+    import vhdsl
+
+    path = tmp_path / "a.vh"
+    path.write_text(sk(), encoding="utf-8")
+    with pytest.raises(vhdsl.CompileError) as refused:
+        vhdsl.load(path, unit="furlong")
+    found = [d for d in refused.value.diagnostics if d.code == "VH614"]
+    assert found and all(d.help for d in found)
+
+
+TRIGGERED_BY_TESTS_ABOVE = {"VH614", "VH720", "VH740", "VH902", "VH940"}
 #: Codes that only a missing tool triggers (ffmpeg, the viewer's npm files), which CI
 #: installs: their call sites are held to a help line by the static test below.
 NEEDS_A_MISSING_TOOL = {"VH941", "VH942"}

@@ -138,6 +138,7 @@ _TABLE = [
     Code("VH611", "import.bvh-duplicate-channel", E, "a BVH joint with the same channel twice"),
     Code("VH612", "import.bvh-empty", E, "a file that does not start a BVH hierarchy"),
     Code("VH613", "import.bvh-single-frame", W, "a BVH file of one frame, imported as two equal frames"),
+    Code("VH614", "import.option", E, "an import option (`unit`, `lenient` of vhdsl.load) out of its choices"),
     # -- formats in and out (VH7xx): export to BVH (VH701-VH719)
     Code("VH701", "formats.bvh-lossy", N, "what the BVH output leaves out"),
     Code("VH702", "formats.bvh-inexact", W, "a joint whose DOFs BVH channels can only approximate"),

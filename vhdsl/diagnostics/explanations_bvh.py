@@ -138,6 +138,16 @@ A T-pose file with `Frames: 1`.
 ## Fix
 Nothing, if the pose is what you want; export writes the two frames.
 """,
+    "VH614": """
+## What it does
+Refuses an import option of `vhdsl.load` / `vhdsl.check` that is not one of its choices: a `unit` other than `"cm"`, `"mm"`, `"m"` or `"in"`, or a `lenient` that is not `True` or `False`.
+## Why
+BVH has no unit, so the unit chosen scales the whole figure; a misspelt one must not fall back to centimetres silently. The command line refuses the same values (`--unit`).
+## Example
+`vhdsl.load("capture.bvh", unit="meters")`
+## Fix
+Write one of the units listed: `unit="m"`.
+""",
     "VH701": """
 ## What it does
 Notes, once per compile to BVH, what the BVH file leaves out of the vhdsl model.
