@@ -24,38 +24,44 @@ from vhdsl.ir.rotations import axis_angle_matrix, half_angle_sincos, matrix_to_q
 def local_transforms(skeleton, q: np.ndarray, joints) -> dict[int, tuple[np.ndarray, np.ndarray]]:
     """{joint: (rotations (N, 3, 3), translations (N, 3))} relative to the parent, for
     poses ``q`` (N, D), for each of ``joints``."""
-    q = np.asarray(q, dtype=float)
-    if q.ndim == 1:
-        q = q[None, :]
-    n = q.shape[0]
+    n, per_joint = _joint_dofs(skeleton, q, joints)
     out = {}
-    for j in joints:
-        joint = skeleton.joints[j]
-        rest = np.asarray(skeleton.rest_rotations[j])
-        r = None if np.array_equal(rest, np.eye(3)) else rest  # None: still the identity
-        t = np.asarray(skeleton.offsets[j])
-        for d in joint.dofs:
-            if not q[:, d].any():
-                continue  # a DOF at 0 in every frame is the identity
-            axis = np.asarray(skeleton.dof_axis[d])
-            if skeleton.dof_kind[d] == "rotation":
+    for j, r, t, dofs in per_joint:  # r None: still the identity
+        for kind, axis, angle in dofs:
+            if kind == "rotation":
                 k = _coordinate_axis(axis)
                 if k is not None:
                     # About ±x, ±y or ±z (every BVH channel, every stdlib DOF): R·Rot
                     # mixes two columns of R, a third of a general product's work.
                     if r is None or r.ndim == 2:
                         r = np.array(np.broadcast_to(np.eye(3) if r is None else r, (n, 3, 3)))
-                    _turn_columns(r, k, q[:, d] * np.sign(axis[k]))
+                    _turn_columns(r, k, angle * np.sign(axis[k]))
                     continue
-                turn = axis_angle_matrix(axis, q[:, d])
+                turn = axis_angle_matrix(axis, angle)
                 r = turn if r is None else (np.matmul(r, turn) if r.ndim == 2 else _compose(r, turn))
             else:
                 direction = axis if r is None else r @ axis  # (3,) or (N, 3)
-                t = t + direction * q[:, d, None]
+                t = t + direction * angle[:, None]
         if r is None:
             r = np.eye(3)
         out[j] = (np.broadcast_to(r, (n, 3, 3)), np.broadcast_to(t, (n, 3)))
     return out
+
+
+def _joint_dofs(skeleton, q: np.ndarray, joints):
+    """What both functions start from: (N, one entry per joint of ``joints``), an entry
+    being (joint index, rest rotation (3, 3) or None for the identity, offset (3,),
+    [(kind, axis (3,), values (N,))] for the joint's DOFs in written order, leaving out
+    a DOF at 0 in every frame (the identity)). ``q`` is (N, D) or one pose (D,)."""
+    q = np.asarray(q, dtype=float)
+    if q.ndim == 1:
+        q = q[None, :]
+    entries = []
+    for j in joints:
+        rest = np.asarray(skeleton.rest_rotations[j], dtype=float)
+        dofs = [(skeleton.dof_kind[d], np.asarray(skeleton.dof_axis[d], dtype=float), q[:, d]) for d in skeleton.joints[j].dofs if q[:, d].any()]
+        entries.append((j, None if np.array_equal(rest, np.eye(3)) else rest, np.asarray(skeleton.offsets[j], dtype=float), dofs))
+    return q.shape[0], entries
 
 
 def _coordinate_axis(axis: np.ndarray) -> int | None:
@@ -101,23 +107,13 @@ def local_quaternions(skeleton, q: np.ndarray, joints) -> dict[int, tuple[np.nda
     that wants axis–angle text or a slerp check needs nothing else; a test holds it to
     :func:`local_transforms`.
     """
-    q = np.asarray(q, dtype=float)
-    if q.ndim == 1:
-        q = q[None, :]
-    n = q.shape[0]
+    n, per_joint = _joint_dofs(skeleton, q, joints)
     out = {}
-    for j in joints:
-        joint = skeleton.joints[j]
-        rest = np.asarray(skeleton.rest_rotations[j])
-        start = np.array([1.0, 0.0, 0.0, 0.0]) if np.array_equal(rest, np.eye(3)) else matrix_to_quaternion(rest)
+    for j, rest, t, dofs in per_joint:
+        start = np.array([1.0, 0.0, 0.0, 0.0]) if rest is None else matrix_to_quaternion(rest)
         w = x = y = z = None  # None: still the rest rotation (constants)
-        t = np.asarray(skeleton.offsets[j], dtype=float)
-        for d in joint.dofs:
-            angle = q[:, d]
-            if not angle.any():
-                continue  # a DOF at 0 in every frame is the identity
-            axis = np.asarray(skeleton.dof_axis[d], dtype=float)
-            if skeleton.dof_kind[d] == "rotation":
+        for kind, axis, angle in dofs:
+            if kind == "rotation":
                 if w is None:
                     w, x, y, z = (np.full(n, c) for c in start)
                 s, c = half_angle_sincos(0.5 * angle)
