@@ -10,7 +10,7 @@ import pytest
 from tests.backends.conftest import FIXTURES, GOLDEN, vhc
 from tests.conftest import ROOT
 
-GOLDENS = [("small.wrl", []), ("small.x3d", []), ("small_33.x3d", ["--x3d-version", "3.3"]), ("small.x3dv", [])]
+GOLDENS = [("small.wrl", []), ("small_hanim.wrl", ["--vrml-hanim"]), ("small.x3d", []), ("small_33.x3d", ["--x3d-version", "3.3"]), ("small.x3dv", [])]
 
 
 @pytest.mark.parametrize("name,extra", GOLDENS)

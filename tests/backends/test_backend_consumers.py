@@ -30,6 +30,7 @@ import harness  # noqa: E402  (tests/consumers is not a package)
 
 TARGETS = {  # suffix -> extra compile arguments
     ".wrl": [],
+    "_hanim.wrl": ["--vrml-hanim"],  # VRML97 as an H-Anim 1.1 figure (PROTO instances)
     ".x3d": [],
     "_33.x3d": ["--x3d-version", "3.3"],
     ".x3dv": [],
@@ -185,11 +186,15 @@ def test_xite_loads_without_warnings(key, xite):
 def written_name(joint: str, suffix: str) -> str:
     """The key X_ITE reports a .vh joint under: its name, or for X3D 3.3 its
     ISO/IEC 19774:2006 name — the DEF name when 2006 has none (the harness keys an
-    unnamed HAnimJoint by DEF)."""
+    unnamed HAnimJoint by DEF) —, or for the H-Anim 1.1 VRML97 output its 1.1 name."""
     if suffix.startswith("_33"):
         from vhdsl import hanim
 
         return hanim.name_2006("joint", joint) or f"hanim_{joint}"
+    if suffix == "_hanim.wrl":  # H-Anim 1.1's name where it has one (the harness reads the Joint PROTO's `name`)
+        from vhdsl.backends.vrml97 import hanim_11_name
+
+        return hanim_11_name("joint", joint)
     return joint
 
 

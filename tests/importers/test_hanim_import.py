@@ -70,6 +70,9 @@ def _own_outputs(tmp_path_factory):
                     target = folder / f"{path.stem}-{motion}-{version}{suffix}"
                     assert main(["compile", str(path), "-o", str(target), "--motion", motion, "--x3d-version", version]) == 0
                     out.append((path, motion, target))
+            target = folder / f"{path.stem}-{motion}-hanim11.wrl"  # VRML97, H-Anim 1.1 PROTOs
+            assert main(["compile", str(path), "-o", str(target), "--motion", motion, "--vrml-hanim"]) == 0
+            out.append((path, motion, target))
     return out
 
 
@@ -94,17 +97,46 @@ def test_own_output_imports_to_the_same_skeleton_and_limits(own):
                 assert np.abs(position - centres[f"hanim_{name}"]).max() <= 1e-9, (x3d, name)
         # the rest pose is written with round-trip digits: vhc's own FK comes back
         assert np.abs(rest - sk.rest_pose().positions[0]).max() <= 1e-9, x3d
-        for joint in ik.joints:
-            mine = sorted((round(float(lo), 12), round(float(hi), 12)) for d in joint.dofs for lo, hi in [tuple(ik.dof_limits[d])] if ik.dof_kind[d] == "rotation" and np.isfinite(lo))
-            dofs = [d for d in sk.joints[sk.joint_index(joint.name)].dofs if sk.dof_kind[d] == "rotation"]
-            theirs = []
-            if any(np.isfinite(sk.dof_limits[d][0]) or np.isfinite(sk.dof_limits[d][1]) for d in dofs):
-                for d in dofs:  # an unlimited DOF beside limited ones is written as ±π; a negated axis flips
-                    lo, hi = (float(x) if np.isfinite(x) else float(np.sign(x)) * np.pi for x in sk.dof_limits[d])
-                    lo, hi = (lo, hi) if np.asarray(sk.dof_axis[d]).sum() > 0 else (-hi, -lo)
-                    theirs.append((round(lo, 12), round(hi, 12)))
-            assert mine == sorted(theirs), (x3d, joint.name, mine, theirs)
+        assert_same_limits(sk, ik, x3d)
         assert [m for m in imported.motion_names] == [motion]
+
+
+def assert_same_limits(sk, ik, where):
+    """The imported skeleton ``ik`` has the limits of ``sk`` (the original), about the
+    same axes, to 1e-12 rad."""
+    for joint in ik.joints:
+        mine = sorted((round(float(lo), 12), round(float(hi), 12)) for d in joint.dofs for lo, hi in [tuple(ik.dof_limits[d])] if ik.dof_kind[d] == "rotation" and np.isfinite(lo))
+        dofs = [d for d in sk.joints[sk.joint_index(joint.name)].dofs if sk.dof_kind[d] == "rotation"]
+        theirs = []
+        if any(np.isfinite(sk.dof_limits[d][0]) or np.isfinite(sk.dof_limits[d][1]) for d in dofs):
+            for d in dofs:  # an unlimited DOF beside limited ones is written as ±π; a negated axis flips
+                lo, hi = (float(x) if np.isfinite(x) else float(np.sign(x)) * np.pi for x in sk.dof_limits[d])
+                lo, hi = (lo, hi) if np.asarray(sk.dof_axis[d]).sum() > 0 else (-hi, -lo)
+                theirs.append((round(lo, 12), round(hi, 12)))
+        assert mine == sorted(theirs), (where, joint.name, mine, theirs)
+
+
+def test_own_vrml_hanim_skeletons_come_back(tmp_path):
+    """Every stdlib and example skeleton (with or without a motion) written as a VRML97
+    H-Anim 1.1 figure (`--vrml-hanim`) imports to the same joints (its .vh names, from
+    the DEF names), the same rest FK (≤ 1e-9 m), the same limits and segment masses."""
+    import vhdsl
+    from vhdsl.cli import main
+
+    count = 0
+    for path in example_files():
+        model = vhdsl.load(path)
+        for name in model.program.local_skeletons:
+            target = tmp_path / f"{path.stem}-{name}.wrl"
+            assert main(["compile", str(path), "-o", str(target), "--skeleton", name, "--vrml-hanim"]) == 0
+            assert "PROTO Joint [" in target.read_text(encoding="utf-8")
+            sk, ik = model.skeleton(name), vhdsl.load(imported(target, tmp_path)).skeleton()
+            assert ik.joint_names == sk.joint_names, target
+            assert np.abs(ik.rest_pose().positions[0] - sk.rest_pose().positions[0]).max() <= 1e-9, target
+            assert_same_limits(sk, ik, target)
+            assert [s.mass for s in ik.segments] == pytest.approx([s.mass for s in sk.segments], rel=1e-12), target
+            count += 1
+    assert count >= 3  # humanoid.vh, hanim_loa1.vh and the examples' own skeletons
 
 
 def test_own_motions_come_back(own):

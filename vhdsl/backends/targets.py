@@ -71,10 +71,11 @@ def emit_model(model, target: str, **options) -> str | bytes:
     return emit_tree(model, target, **options)
 
 
-def emit_tree(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True, warnings: list | None = None, animation: str = "interpolators", unit: str = "cm") -> str | bytes:
+def emit_tree(model, target: str, *, motion=None, all_motions=False, skeleton=None, fps=None, bone="seed", x3d_version=None, check_names=True, warnings: list | None = None, animation: str = "interpolators", unit: str = "cm", vrml_hanim: bool = False) -> str | bytes:
     """The text (or, for glTF, bytes) of ``model`` compiled to ``target``. Warnings and
     notes a back end has (MJCF: VH720; X3D 3.3: VH740; BVH: VH701, VH702) are appended to ``warnings`` when
-    it is a list. ``unit`` is the length unit of a BVH output (cm, mm, m or in). Raises :class:`SelectionError`, or
+    it is a list. ``unit`` is the length unit of a BVH output (cm, mm, m or in);
+    ``vrml_hanim`` writes the vrml97 target as an H-Anim 1.1 figure. Raises :class:`SelectionError`, or
     :class:`vhdsl.diagnostics.CompileError` when a name cannot be written."""
     from vhdsl.backends import names
 
@@ -86,12 +87,14 @@ def emit_tree(model, target: str, *, motion=None, all_motions=False, skeleton=No
 
         return bvh.emit(sk, motions[:1], fps=fps, report=warnings.append if warnings is not None else None, unit=unit)
     if check_names and target not in ("gltf", "glb", "mjcf"):  # names there are free text
-        problems = names.check_names(sk, motions, prefixed=(target in ("x3d", "x3dv")))
+        problems = names.check_names(sk, motions, prefixed=(target in ("x3d", "x3dv") or vrml_hanim))
         if problems:
             from vhdsl.diagnostics import CompileError
 
             raise CompileError(problems, model.sources)
     options = Options(bone=bone, fps=fps, animation=animation)
+    if vrml_hanim and target != "vrml97":
+        raise SelectionError("--vrml-hanim writes the VRML97 target (.wrl) as an H-Anim 1.1 figure: it applies to that target only (X3D output is H-Anim already)")
     if animation != "interpolators" and target not in ("x3d", "x3dv"):
         raise SelectionError(f"--animation {animation} writes HAnimMotion, an X3D 4.0 node: it applies to the x3d and x3dv targets only")
     source = display_path(model.path)
@@ -108,7 +111,7 @@ def emit_tree(model, target: str, *, motion=None, all_motions=False, skeleton=No
     if target == "vrml97":
         from vhdsl.backends import vrml97
 
-        return vrml97.emit(sk, motions, **common)
+        return (vrml97.emit_hanim if vrml_hanim else vrml97.emit)(sk, motions, **common)
     from vhdsl.backends import x3d
 
     version = x3d_version or x3d.DEFAULT_VERSION

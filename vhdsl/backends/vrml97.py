@@ -16,6 +16,20 @@ Mapping (docs/backends.md has the full table):
 * motion -> ``TimeSensor`` (cycleInterval = duration, loop as declared) plus, per
   animated joint, an ``OrientationInterpolator`` (rotations as axis–angle) and/or a
   ``PositionInterpolator``, and the ROUTEs; keys from :mod:`.animation`.
+
+**H-Anim 1.1** (:func:`emit_hanim`, ``vhc compile --vrml-hanim``): the same figure as
+the X3D back end's HAnimHumanoid (:func:`vhdsl.backends.x3d.build`: joint ``center``s
+at the rest positions, limits in ``llimit``/``ulimit``/``limitOrientation``, masses in
+the segments, the motions ROUTEd to the joints' ``set_rotation``/``set_translation``),
+written as instances of the H-Anim 1.1 ``Humanoid``/``Joint``/``Segment``/``Site``
+PROTOs, which the file declares (VRML97 has no H-Anim nodes of its own):
+
+* ``name`` = the joint's or segment's H-Anim 1.1 name (ISO/IEC 19774:2006 kept
+  H-Anim 1.1's names: :func:`vhdsl.hanim.name_2006`) where it has one, else its .vh
+  name; DEF = ``hanim_<.vh name>``, as in the X3D output;
+* VRML97 has no metadata nodes, so the Humanoid's ``info`` says
+  ``vhdsl_names=hanim_DEF``: the .vh name of every node DEF'd ``hanim_<n>`` is ``n``
+  (the H-Anim importer reads it, so vhc's own file comes back with its own names).
 """
 
 from __future__ import annotations
@@ -86,4 +100,39 @@ def emit(skeleton, motion_irs, **kw) -> str:
     return render("vrml97.wrl.j2", build(skeleton, motion_irs, **kw), xml=False)
 
 
-__all__ = ["build", "emit"]
+#: the Humanoid ``info`` entry saying that DEF ``hanim_<n>`` names the .vh node ``n``
+NAMES_BY_DEF = "vhdsl_names=hanim_DEF"
+
+
+def hanim_11_name(kind: str, name: str) -> str:
+    """The ``name`` field of the .vh ``kind`` ("joint", "segment", "site") ``name`` in
+    the H-Anim 1.1 output: its 1.1 (= 19774:2006) name where it has one, else itself."""
+    from vhdsl import hanim
+
+    return (hanim.name_2006(kind, name) if kind in hanim.KINDS else None) or name
+
+
+def build_hanim(skeleton, motion_irs, **kw) -> dict:
+    """The template context of the H-Anim 1.1 figure (see the module docstring)."""
+    from vhdsl.backends import x3d
+
+    context = x3d.build(skeleton, motion_irs, version="3.3", name_of=hanim_11_name, **kw)
+    for j in context["nodes"]:
+        if j["close"]:
+            continue
+        j["original_note"] = _original(j["original"])
+        for s in j["segments"]:
+            s["original_note"] = _original(s["original"])
+            for site in s["sites"]:
+                site["original_note"] = _original(site["original"])
+    h = context["humanoid"]
+    h["info"] = f'{h["info"]} "{NAMES_BY_DEF}"'
+    return context
+
+
+def emit_hanim(skeleton, motion_irs, **kw) -> str:
+    """VRML97 text of ``skeleton`` as an H-Anim 1.1 figure animated by ``motion_irs``."""
+    return render("vrml97_hanim.wrl.j2", build_hanim(skeleton, motion_irs, **kw), xml=False)
+
+
+__all__ = ["NAMES_BY_DEF", "build", "build_hanim", "emit", "emit_hanim", "hanim_11_name"]

@@ -105,9 +105,11 @@ def unnamed_note(skeleton, unnamed: list[str]):
     )
 
 
-def build(skeleton, motion_irs, *, source: str, title: str, sources=None, options: Options = Options(), version: str = DEFAULT_VERSION, enabled_first=True, notes: list | None = None) -> dict:
+def build(skeleton, motion_irs, *, source: str, title: str, sources=None, options: Options = Options(), version: str = DEFAULT_VERSION, enabled_first=True, notes: list | None = None, name_of=None) -> dict:
     """The template context for ``skeleton`` and its motions, X3D ``version``; what
-    the output cannot carry is appended to ``notes`` (diagnostics) when given."""
+    the output cannot carry is appended to ``notes`` (diagnostics) when given.
+    ``name_of(kind, .vh name)``, when given, replaces :func:`hanim_name` (the VRML97
+    H-Anim 1.1 back end, :mod:`.vrml97_hanim`, names its figure by H-Anim 1.1)."""
     if version not in VERSIONS:
         raise ValueError(f"X3D version must be one of {', '.join(VERSIONS)}, not {version!r}")
     spec = VERSIONS[version]
@@ -122,9 +124,9 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
 
     def field_name(kind: str, vh_name: str) -> tuple[str | None, str | None]:
         """(the ``name`` to write or None, the .vh name for metadata or None)."""
-        name = hanim_name(kind, vh_name, version, claims_loa=claims_loa)
+        name = hanim_name(kind, vh_name, version, claims_loa=claims_loa) if name_of is None else name_of(kind, vh_name)
         if name is not None and (kind, name) in written:
-            name = None  # two .vh names for one H-Anim name: the first keeps it
+            name = None if name_of is None else vh_name  # two .vh names for one H-Anim name: the first keeps it
         if name is None:
             unnamed.append(vh_name)
         else:
@@ -226,7 +228,7 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
     loa = None
     if spec["has_loa"]:
         loa = LOA_PROFILES.get(skeleton.profile or "", -1)
-    if unnamed and notes is not None:
+    if unnamed and notes is not None and name_of is None:
         notes.append(unnamed_note(skeleton, unnamed))
     return {
         # HAnimMotion is in level 2 of the HAnim component; everything else in level 1.

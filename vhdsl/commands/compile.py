@@ -32,6 +32,7 @@ def register(sub) -> None:
         default="interpolators",
         help="how X3D writes motions: TimeSensor + interpolators (default), or one HAnimMotion node each (X3D 4.0; frames at --fps, or a frame table's own)",
     )
+    p.add_argument("--vrml-hanim", action="store_true", help="write the VRML97 target (.wrl) as an H-Anim 1.1 figure (Humanoid/Joint/Segment/Site PROTOs, with limits and masses) that `vhc import` reads back, instead of plain Transforms")
     p.add_argument("--bone", choices=["seed", "box", "none"], default="seed", help="segment shape: the seed paper's template bone (default), a box, or none")
     model_arguments(p)
     stdin_argument(p)
@@ -61,6 +62,8 @@ def run(args) -> int:
             raise UsageError(f"cannot tell the target from `{args.output}`: name it .wrl, .x3d, .x3dv, .gltf, .glb or .bvh, or give --target (mjcf for MuJoCo)")
     if args.x3d_version and target not in ("x3d", "x3dv"):
         raise UsageError("--x3d-version applies to the x3d and x3dv targets only")
+    if args.vrml_hanim and target != "vrml97":
+        raise UsageError("--vrml-hanim applies to the vrml97 target (.wrl) only: X3D output is an H-Anim figure already")
     if args.file == STDIN:
         return _compile_one(args, STDIN, args.output, target, params, read_stdin(args))
     if not folder:
@@ -125,6 +128,7 @@ def _compile_steps(args, path: str, output: str, target: str, params, stdin, pro
             x3d_version=args.x3d_version,
             warnings=warnings,
             animation=args.animation,
+            **({"vrml_hanim": True} if args.vrml_hanim else {}),
             **({"unit": args.unit} if target == "bvh" else {}),
         )
     except SelectionError as error:

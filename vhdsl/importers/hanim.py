@@ -143,6 +143,7 @@ class _Reader:
         self.skipped: dict[str, list[str]] = {}  # what was not imported -> whose
         self.used_names: set[str] = set()
         self.hanim_motions: list[Element] = []
+        self.names_by_def = False  # set by plan() from the humanoid's info (kept_name)
 
     def skip(self, what: str, whose: str):
         """Remember that ``what`` of ``whose`` is not imported (one note line per what)."""
@@ -172,10 +173,14 @@ class _Reader:
             raise X3DError(diagnostic("VH631", f"USE `{use}` names no DEF in this file", e.span(self.path), help="DEF the node before it is USEd"))
         return target
 
-    @staticmethod
-    def kept_name(element: Element | None) -> str | None:
+    def kept_name(self, element: Element | None) -> str | None:
+        """The .vh name vhc kept for ``element``: its ``vhdsl_name`` metadata (X3D), or
+        in a humanoid whose ``info`` says ``vhdsl_names=hanim_DEF`` (vhc's VRML97
+        H-Anim 1.1 output, which has no metadata) its DEF name after ``hanim_``."""
         if element is None:
             return None
+        if self.names_by_def and (element.attrs.get("DEF") or "").startswith("hanim_"):
+            return element.attrs["DEF"][len("hanim_") :] or None
         for child in element.children:
             if child.tag == "MetadataString" and child.attrs.get("name") == "vhdsl_name":
                 value = child.attrs.get("value", "").strip().strip('"')
@@ -209,10 +214,11 @@ class _Reader:
         for e in self.all:
             if e.tag == "HAnimHumanoid" and "USE" not in e.attrs:
                 return e
-        self.fail("VH632", "this X3D file has no HAnimHumanoid", self.root.children[0] if self.root.children else self.root, help="vhc imports H-Anim figures: an HAnimHumanoid with HAnimJoint nodes")
+        self.fail("VH632", "this X3D file has no HAnimHumanoid", self.root.children[0] if self.root.children else self.root, help="vhc imports H-Anim figures: an HAnimHumanoid with HAnimJoint nodes (VRML97: instances of the H-Anim 1.1 Humanoid and Joint PROTOs); vhc's own .wrl is one when compiled with --vrml-hanim")
 
     def plan(self) -> Plan:
         h = self.humanoid()
+        self.names_by_def = '"vhdsl_names=hanim_DEF"' in (h.attrs.get("info") or "")
         scale = _floats(h, "scale", [1, 1, 1], 3)
         if np.ptp(scale) > 1e-12 * max(1.0, abs(scale).max()):
             self.notes.append(f"the humanoid's scale {h.attrs.get('scale')} is not uniform: its x value is used")
