@@ -191,6 +191,49 @@ def test_a_vrml97_h_anim_1_1_figure(tmp_path):
     assert abs(pose[0, skeleton.dof_names.index(f"{skeleton.joint_names[2]}.rx")] + 1.2) < 1e-12
 
 
+JOINT_TREE = b"""#VRML V2.0 utf8
+# H-Anim 1.0 style: Joint and Segment PROTOs, no Humanoid node
+PROTO Joint [ exposedField SFString name "" exposedField SFVec3f center 0 0 0 exposedField SFRotation rotation 0 0 1 0
+  exposedField MFNode children [ ] exposedField MFFloat llimit [ ] exposedField MFFloat ulimit [ ] ]
+{ Transform { center IS center rotation IS rotation children IS children } }
+PROTO Segment [ exposedField SFString name "" exposedField MFNode children [ ] exposedField SFFloat mass 0 ] { Group { children IS children } }
+NavigationInfo { type "EXAMINE" }
+DEF hanim_HumanoidRoot Joint { name "HumanoidRoot" center 0 0.9 0 children [
+  DEF hanim_l_hip Joint { name "l_hip" center 0.1 0.9 0 children [
+    DEF hanim_l_knee Joint { name "l_knee" center 0.1 0.5 0 llimit [ 0 0 0 ] ulimit [ 2.5 0 0 ] children [
+      DEF hanim_l_ankle Joint { name "l_ankle" center 0.1 0.08 0 }
+      Segment { name "l_calf" mass 3.5 }
+    ] }
+  ] }
+] }
+DEF Bend TimeSensor { cycleInterval 2 loop TRUE }
+DEF BendKnee OrientationInterpolator { key [ 0 0.5 1 ] keyValue [ 1 0 0 0, 1 0 0 1.2, 1 0 0 0 ] }
+ROUTE Bend.fraction_changed TO BendKnee.set_fraction
+ROUTE BendKnee.value_changed TO hanim_l_knee.set_rotation
+"""
+
+
+def test_a_joint_tree_without_a_humanoid(tmp_path):
+    """A VRML97 H-Anim 1.0-style figure with no Humanoid node: its top Joint is the
+    root, the tree, limits, masses and the motion ROUTEd to it are imported, and a note
+    says there was no Humanoid."""
+    import vhdsl
+
+    path = tmp_path / "tree.wrl"
+    path.write_bytes(JOINT_TREE)
+    text = import_cli(path, tmp_path).read_text(encoding="utf-8")
+    assert "no Humanoid node: the Joint tree of `HumanoidRoot` is the figure" in text
+    model = vhdsl.load(path)
+    skeleton = model.skeleton()
+    assert skeleton.joint_names == ["humanoid_root", "l_hip", "l_knee", "l_talocrural"]
+    rest = skeleton.rest_pose().positions[0]
+    assert np.abs(rest - [[0, 0.9, 0], [0.1, 0.9, 0], [0.1, 0.5, 0], [0.1, 0.08, 0]]).max() < 1e-12
+    knee = skeleton.dof_names.index("l_knee.rx")
+    assert tuple(skeleton.dof_limits[knee]) == (0.0, 2.5) and skeleton.segments[0].mass == 3.5
+    pose = model.motion("Bend").sample(times=np.array([1.0])).values
+    assert abs(pose[0, knee] - 1.2) < 1e-12
+
+
 @pytest.mark.parametrize(
     "text, code, where",
     [

@@ -168,6 +168,8 @@ class _Reader:
         use = e.attrs.get("USE")
         if use is None:
             return e
+        if use == "#tree":  # the root of a Joint tree without a Humanoid (humanoid())
+            return self.joint_tree
         target = self.defs.get(use)
         if target is None:
             raise X3DError(diagnostic("VH631", f"USE `{use}` names no DEF in this file", e.span(self.path), help="DEF the node before it is USEd"))
@@ -214,6 +216,14 @@ class _Reader:
         for e in self.all:
             if e.tag == "HAnimHumanoid" and "USE" not in e.attrs:
                 return e
+        # H-Anim 1.0 figures (and some 1.1 ones) have a Joint tree and no Humanoid: the
+        # first joint no other joint holds is the root of a humanoid made for it.
+        inner = {id(c) for e in self.all if e.tag == "HAnimJoint" for c in e.children}
+        root = next((e for e in self.all if e.tag == "HAnimJoint" and "USE" not in e.attrs and id(e) not in inner), None)
+        if root is not None:
+            self.notes.append(f"no Humanoid node: the Joint tree of `{root.attrs.get('name') or root.attrs.get('DEF') or 'its first joint'}` is the figure")
+            self.joint_tree = root
+            return Element("HAnimHumanoid", {"name": "Humanoid"}, root.start, [Element(root.tag, {**root.attrs, "containerField": "skeleton", "USE": "#tree"}, root.start, [], root.length)], root.length)
         self.fail("VH632", "this X3D file has no HAnimHumanoid", self.root.children[0] if self.root.children else self.root, help="vhc imports H-Anim figures: an HAnimHumanoid with HAnimJoint nodes (VRML97: instances of the H-Anim 1.1 Humanoid and Joint PROTOs); vhc's own .wrl is one when compiled with --vrml-hanim")
 
     def plan(self) -> Plan:
@@ -251,7 +261,7 @@ class _Reader:
     def _outside(self, e: Element, humanoid: Element):
         """Note the scene's nodes outside the humanoid (geometry, viewpoints, sensors...)."""
         for c in e.children:
-            if c is humanoid:
+            if c is humanoid or c is getattr(self, "joint_tree", None):
                 continue
             if c.tag not in self._STRUCTURE and not c.tag.startswith("Metadata"):
                 self.skip("nodes outside the HAnimHumanoid", c.tag)
