@@ -142,6 +142,7 @@ def main(argv=None) -> int:
             del out
 
     mujoco_label = variants[0][0]
+    print("goals (issue 15): forward(q) >= 4x the MuJoCo loop (median); layout=\"C\" <= 1.2x forward(q)'s own time; anchor: the MuJoCo per-frame loop, same run")
     print(f"stdlib/humanoid.vh: {len(skeleton.joints)} joints, {len(skeleton.dofs)} DOFs; {args.frames:,} frames, float64; {args.repeat} runs each, interleaved")
     print(f"numpy {np.__version__}, mujoco {mujoco.__version__}, Python {platform.python_version()}, {platform.machine()}; load average {load_average()}")
     print(f"{'':36}{'wall best':>10}{'median':>9}{'CPU median':>11}   MuJoCo / this: wall best, wall median, CPU median")
@@ -159,6 +160,10 @@ def main(argv=None) -> int:
             f"CPU median {statistics.median(cpu[label]) / statistics.median(cpu[base]):.2f}x"
         )
     ratio = statistics.median(wall[mujoco_label]) / statistics.median(wall[base])
+    cpu_ratio = statistics.median(cpu[mujoco_label]) / statistics.median(cpu[base])
+    c_ratio = statistics.median(cpu['vhdsl forward(q, layout="C")']) / statistics.median(cpu[base])
+    print(f"goal 1, >= 4x: {ratio:.2f}x wall median, {cpu_ratio:.2f}x CPU median ({'holds' if min(ratio, cpu_ratio) >= 4 else 'not met'} in this run)")
+    print(f"goal 2, <= 1.2x: {c_ratio:.2f}x CPU median ({'holds' if c_ratio <= 1.2 else 'not met'} in this run)")
     print(f"max |position difference| {difference:.2e} m")
     if args.check is not None and ratio < args.check:
         print(f"vhdsl is {ratio:.2f}x faster (wall, median), less than the required {args.check:g}x", file=sys.stderr)
