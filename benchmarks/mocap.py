@@ -53,7 +53,10 @@ from mocap_data import capture, write_vh  # noqa: E402
 def run_measured(argv: list[str]) -> tuple[float, float, float, int]:
     """(wall s, cpu s, peak RSS MB, exit status) of a child process."""
     start = time.perf_counter()
-    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # A cold compile, parse included: the parse cache (docs/cli.md) would serve the
+    # second and third compiles of the same file from disk.
+    environment = dict(os.environ, VHC_NO_CACHE="1")
+    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=environment)
     _, status, usage = os.wait4(process.pid, 0)
     wall = time.perf_counter() - start
     return wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024.0, os.waitstatus_to_exitcode(status)
