@@ -59,6 +59,7 @@ def check_equivalent(original: SourceFile, formatted: str, before=None) -> str |
     """None when ``formatted`` parses to the same AST as ``original`` and holds the
     same comments; otherwise what differs (a formatter bug). ``before``: the AST of
     ``original`` when the caller has it (saves parsing it again)."""
+    from vhdsl.format.compare import same_ast
     from vhdsl.syntax.parser import parse_source
 
     if before is None:
@@ -66,7 +67,7 @@ def check_equivalent(original: SourceFile, formatted: str, before=None) -> str |
     after, problems = parse_source(SourceFile(original.path, formatted))
     if after is None:
         return f"the formatted text does not parse: {problems[0].message}"
-    if before != after:
+    if not same_ast(before, after):
         return "the formatted text parses to a different AST"
     kept, written = comment_texts(original.text), comment_texts(formatted)  # one scan each
     lost = kept - written

@@ -25,6 +25,7 @@ import re
 from dataclasses import dataclass
 
 from vhdsl.format.comments import COMMENT, SPACE, Comment, trivia
+from vhdsl.format.compare import child_nodes
 from vhdsl.source import SourceFile
 from vhdsl.syntax import ast
 
@@ -172,6 +173,9 @@ def _added_blank(kind: str, items, index: int) -> str | None:
 
 
 _CONSTRAINTS = (ast.PlantDecl, ast.PinDecl, ast.ReachDecl, ast.FloorDecl)
+#: Statements whose grammar ends with their own ``}``: their span ends there (the
+#: printer's :meth:`_Printer.compound` and keys rely on it too).
+_BRACED = (ast.KeyDecl, ast.JointDecl, ast.SegmentDecl, ast.SkeletonDecl, ast.MotionDecl)
 
 
 _LONE_CR = re.compile(rb"\r(?!\n)")
@@ -276,12 +280,20 @@ class _Printer:
             return self._ends[key]
         if isinstance(node, (ast.Quantity, ast.NameRef, ast.BinOp, ast.Neg)):
             end = self.extent(node)[1]
+        elif isinstance(node, _BRACED):
+            end = node.span.end  # its own closing `}` ends it: nothing inside reaches past
         else:
-            end = node.span.end
-            for child in node._fields():
-                for item in child if isinstance(child, list) else [child]:
-                    if isinstance(item, ast.Node):
-                        end = max(end, self.end_of(item))
+            start, end = node.span.start, node.span.end
+            data = self.data
+            if data.find(b'"', start, end) < 0 and bisect.bisect_left(self.starts, start) == bisect.bisect_left(self.starts, end):
+                # No string or comment inside, so every parenthesis in the span is code:
+                # the statement's text balances them, and the ones its span leaves open
+                # close right after it (around a trailing expression).
+                for _ in range(data.count(b"(", start, end) - data.count(b")", start, end)):
+                    end = self.find_code(b")", end) + 1
+            else:
+                for item in child_nodes(node):
+                    end = max(end, self.end_of(item))
         self._ends[key] = end
         return end
 
