@@ -10,6 +10,7 @@ Text targets return ``str``, binary ones ``bytes``.
 
 from __future__ import annotations
 
+from vhdsl.bulk import paused_gc
 from vhdsl.backends.scene import Options, display_path
 
 EXTENSIONS = {".wrl": "vrml97", ".x3d": "x3d", ".x3dv": "x3dv", ".gltf": "gltf", ".glb": "glb", ".bvh": "bvh"}
@@ -64,6 +65,7 @@ def select(model, *, motion: str | None = None, all_motions: bool = False, skele
     return model.skeleton(), []
 
 
+@paused_gc()  # the IR and template contexts, built without full collections (vhdsl.bulk)
 def emit_model(model, target: str, **options) -> str | bytes:
     """:func:`emit_tree`: every back end walks the joint tree without recursion
     (:mod:`vhdsl.backends.tree`), so any depth the check accepts is written in the

@@ -38,6 +38,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    from vhdsl.bulk import paused_gc
     from vhdsl.format import check_equivalent, format_source
     from vhdsl.syntax.parser import parse_source
 
@@ -53,7 +54,8 @@ def run(args) -> int:
             print_diagnostics([problem], {source.path: source} if source else {}, "text")
             status = max(status, EXIT_FAILURE if problem.code == "VH901" else EXIT_ERRORS)
             continue
-        parsed = parse_source(source)  # once: for the layout and for the meaning check
+        with paused_gc():  # a big file's AST, built without full collections (vhdsl.bulk)
+            parsed = parse_source(source)  # once: for the layout and for the meaning check
         formatted, diagnostics = format_source(source, parsed)
         if formatted is None:
             print_diagnostics(diagnostics, {source.path: source}, "text")

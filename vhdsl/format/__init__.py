@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections import Counter
 
+from vhdsl.bulk import paused_gc
 from vhdsl.diagnostics import Diagnostic
 from vhdsl.source import SourceFile
 
@@ -25,6 +26,7 @@ class FormatError(Exception):
         self.diagnostics = diagnostics
 
 
+@paused_gc()  # the AST and the output lines, built without full collections (vhdsl.bulk)
 def format_source(source: SourceFile, parsed=None) -> tuple[str | None, list[Diagnostic]]:
     """(formatted text, []) or (None, [the syntax error]). Never raises for bad input.
 
@@ -55,6 +57,7 @@ def comment_texts(text: str) -> Counter:
     return Counter(c.text for c in scan_trivia(text.encode("utf-8")).comments)
 
 
+@paused_gc()
 def check_equivalent(original: SourceFile, formatted: str, before=None) -> str | None:
     """None when ``formatted`` parses to the same AST as ``original`` and holds the
     same comments; otherwise what differs (a formatter bug). ``before``: the AST of

@@ -22,6 +22,7 @@ import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from vhdsl.bulk import paused_gc
 from vhdsl.importers import is_foreign
 from vhdsl.diagnostics.model import Diagnostic
 from vhdsl.rules.config import UNSILENCEABLE, Config, ConfigFinder
@@ -39,6 +40,7 @@ class LintResult:
     sources: dict = field(default_factory=dict)
 
 
+@paused_gc()  # one file's AST, model and findings, built without full collections (vhdsl.bulk)
 def lint_file(path: str, config: Config, rules=None, text: str | None = None) -> tuple[list[Diagnostic], dict]:
     """Check and lint one file: (diagnostics in stable order, the sources they need).
     With ``text``, that text (standard input) is linted as the file ``path``."""

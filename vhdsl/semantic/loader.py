@@ -14,6 +14,7 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from vhdsl.bulk import paused_gc
 from vhdsl.diagnostics import Diagnostic, Label, diagnostic
 from vhdsl.diagnostics.codes import cannot_read
 from vhdsl.semantic.model import Motion, Program, Skeleton
@@ -143,6 +144,7 @@ class Loader:
         # A file from disk may come from the parse cache (text given in memory never does).
         return self._load_source(resolved, source, None if is_foreign(source.path) else cache.parse(source))
 
+    @paused_gc()  # a big file's AST and model, built without full collections (vhdsl.bulk)
     def _load_source(self, resolved: Path, source: SourceFile, parsed=None) -> LoadedModule:
         """Check one module; ``parsed`` is ``parse_source(source)``'s result when the
         caller has it already (``vhc fmt``-then-check callers parse once)."""
