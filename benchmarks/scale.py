@@ -286,7 +286,8 @@ class Run:
 def measure(argv: list[str], timeout: float, report: Path | None = None) -> Run:
     """Run ``argv`` (stdout and stderr discarded) and measure it with ``wait4``."""
     started = time.perf_counter()
-    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
+    # cold: the parse cache (VHC_NO_CACHE) would serve a file parsed by an earlier row
+    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT, env={**os.environ, "VHC_NO_CACHE": "1"})
     deadline = started + timeout
     status: int | str
     while True:
