@@ -85,29 +85,18 @@ class FastParser:
 
         tokens = scan(text, accepted, self.keywords, self.punctuation, _give_up)
         token = next(tokens, None)
-        while token is not None:
-            kind = token.type
+        end = self.end_state
+        while True:
+            # One pass per token; after the last token, the end marker "$END", which
+            # is never shifted: it reduces until the start rule's end state.
+            kind = "$END" if token is None else token.type
             while True:
                 action = actions[states[-1]].get(kind)
                 if action is None:
-                    raise GiveUp(token.start_pos)
+                    raise GiveUp(len(text) if token is None else token.start_pos)
                 if action >= 0:
-                    shortcut = shortcuts.get(kind)
-                    if shortcut is not None:
-                        goto = actions[states[-1]].get(shortcut[0])
-                        read = shortcut[1](text, token.start_pos) if goto is not None else None
-                        if read is not None:
-                            push_state(goto)
-                            push_value(read[0])
-                            try:
-                                token = tokens.send(read[1])
-                            except StopIteration:
-                                token = None
-                            break
-                    push_state(action)
-                    push_value(token)
-                    token = next(tokens, None)
                     break
+                # Reduce (the one place: the same for a token and for "$END").
                 size, origin, callback = rules[~action]
                 if size:
                     children = values[-size:]
@@ -117,19 +106,22 @@ class FastParser:
                     children = []
                 push_value(callback(children))
                 push_state(actions[states[-1]][origin])
-        end = self.end_state
-        while True:
-            action = actions[states[-1]].get("$END")
-            if action is None or action >= 0:
+                if token is None and states[-1] == end:
+                    return values[-1]
+            if token is None:  # lark's table never shifts "$END"
                 raise GiveUp(len(text))
-            size, origin, callback = rules[~action]
-            if size:
-                children = values[-size:]
-                del states[-size:]
-                del values[-size:]
-            else:
-                children = []
-            push_value(callback(children))
-            push_state(actions[states[-1]][origin])
-            if states[-1] == end:
-                return values[-1]
+            shortcut = shortcuts.get(kind)
+            if shortcut is not None:
+                goto = actions[states[-1]].get(shortcut[0])
+                read = shortcut[1](text, token.start_pos) if goto is not None else None
+                if read is not None:
+                    push_state(goto)
+                    push_value(read[0])
+                    try:
+                        token = tokens.send(read[1])
+                    except StopIteration:
+                        token = None
+                    continue
+            push_state(action)
+            push_value(token)
+            token = next(tokens, None)

@@ -13,8 +13,10 @@ Raw lark failures are turned into VH0xx diagnostics by :mod:`.errors`;
 
 from __future__ import annotations
 
+import gc
 import re
 import threading
+from contextlib import contextmanager
 
 from lark import Lark, Token
 from lark.exceptions import UnexpectedInput
@@ -96,6 +98,15 @@ def _rule(method):
 
     callback.__name__ = method.__name__
     return callback
+
+
+def _option(options: list, cls: type):
+    """The first of a rule's optional parts that is a ``cls`` (None if not written):
+    the parts are told apart by type, because their keywords are dropped."""
+    for option in options:
+        if isinstance(option, cls):
+            return option
+    return None
 
 
 def _make(cls, **fields):
@@ -320,8 +331,8 @@ class _Builder:
 
     def sequence_expr(self, meta, children):
         first, second, *options = children
-        crossfade = next((o for o in options if isinstance(o, ast.Crossfade)), None)
-        carry = next((o for o in options if isinstance(o, ast.Carry)), None)
+        crossfade = _option(options, ast.Crossfade)
+        carry = _option(options, ast.Carry)
         return _make(ast.SequenceExpr, span=self._span(meta), first=first, second=second, crossfade=crossfade, carry=carry)
 
     def mirror_expr(self, meta, children):
@@ -344,8 +355,8 @@ class _Builder:
 
     def repeat_expr(self, meta, children):
         motion, count, *options = children
-        stride = next((o for o in options if isinstance(o, ast.Stride)), None)
-        carry = next((o for o in options if isinstance(o, ast.Carry)), None)
+        stride = _option(options, ast.Stride)
+        carry = _option(options, ast.Carry)
         return _make(ast.RepeatExpr, span=self._span(meta), motion=motion, count=count, stride=stride, carry=carry)
 
     def blend_expr(self, meta, items):
@@ -368,8 +379,8 @@ class _Builder:
 
     def layer_expr(self, meta, children):
         base, additive, *options = children
-        weight = next((o for o in options if isinstance(o, ast.LayerWeight)), None)
-        relative = next((o for o in options if isinstance(o, ast.Relative)), None)
+        weight = _option(options, ast.LayerWeight)
+        relative = _option(options, ast.Relative)
         return _make(ast.LayerExpr, span=self._span(meta), base=base, additive=additive, weight=weight, relative=relative)
 
     def mask_expr(self, meta, children):
@@ -614,12 +625,34 @@ def _fast_parser() -> FastParser:
     return _fast
 
 
+@contextmanager
+def _collector_paused():
+    """Python's cyclic garbage collector off while a file is parsed.
+
+    A parse allocates a few container objects per node (the node, its field dict,
+    lists) and keeps them all, and the collector's full passes are triggered by the
+    number of new objects: on a big file they traverse every node built so far again
+    and again (20,000 key blocks: about 8 full passes, three quarters of the parse).
+    The AST holds no reference cycles, so nothing is lost by not looking for any
+    during the parse; the collector runs again as soon as it is over (each object is
+    then traversed a few times in all, as any object is). Process-wide, as ``gc`` is:
+    the parse lock keeps it to one parse at a time, and it is only re-enabled if it
+    was enabled before."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def parse_source(source: SourceFile) -> tuple[ast.Module | None, list[Diagnostic]]:
     """Parse one source file. Returns (module, []) or (None, [the syntax error])."""
     from vhdsl.syntax.errors import syntax_diagnostic
 
     parser = lark_parser()
-    with _lock:
+    with _lock, _collector_paused():
         _builder.source = source
         _builder.to_byte = None if source.is_ascii else source.char_to_byte
         _builder.depths = {}
