@@ -125,3 +125,48 @@ def test_broken_keys_get_lark_s_diagnostic(line):
     expected = syntax_diagnostic(source, raised.value, parser.lark_parser())
     module, problems = parser.parse_source(SourceFile("t.vh", text))
     assert module is None and problems == [expected]
+
+
+@pytest.mark.parametrize("enabled", [True, False])
+@pytest.mark.parametrize("body", ["knee.rx = 5 deg", "knee.rx = "])
+def test_the_collector_is_paused_during_a_parse_and_left_as_it_was(enabled, body, monkeypatch):
+    """parse_source turns the cyclic collector off while it builds the AST (its full
+    passes re-traversed every node built so far) and back on only if it was on,
+    for a good parse and a failed one alike."""
+    import gc
+
+    seen = []
+    name, read = parser._SHORTCUTS["KEY"]
+
+    def spy(text, position):
+        seen.append(gc.isenabled())
+        return read(text, position)
+
+    monkeypatch.setitem(parser._SHORTCUTS, "KEY", (name, spy))
+    text = SKELETON + "motion m of S {\n  key 1 s { " + body + " }\n}\n"
+    was = gc.isenabled()
+    (gc.enable if enabled else gc.disable)()
+    try:
+        module, problems = parser.parse_source(SourceFile("t.vh", text))
+        assert gc.isenabled() is enabled
+    finally:
+        (gc.enable if was else gc.disable)()
+    assert (module is None) == bool(problems) == body.endswith("= ")
+    assert seen and not any(seen)
+
+
+def test_nodes_from_the_generated_makers_are_ordinary_nodes():
+    """The hot paths' positional makers build what _make and the validating
+    constructor build: equal, with the same fields set, dumpable and copyable."""
+    from vhdsl.source import Span
+    from vhdsl.syntax import ast
+
+    span = Span("t.vh", 3, 9)
+    made = parser._new_quantity(span, 5.0, "deg")
+    built = ast.Quantity(span=span, value=5.0, unit="deg")
+    assert made == built and made.span == built.span
+    assert made.model_fields_set == built.model_fields_set == {"span", "value", "unit"}
+    assert made.model_dump() == built.model_dump()
+    assert made.model_copy() == made and repr(made) == repr(built)
+    key = parser._new_key_decl(span, made, [])
+    assert key.to_json() == ast.KeyDecl(span=span, time=built, assignments=[]).to_json()

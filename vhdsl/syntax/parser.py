@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import gc
 import re
+import sys
 import threading
 from contextlib import contextmanager
 
@@ -119,6 +120,29 @@ def _make(cls, **fields):
     _set(node, "__pydantic_extra__", None)
     _set(node, "__pydantic_private__", None)
     return node
+
+
+def _maker(cls):
+    """A function building a trusted ``cls`` node as :func:`_make` does, from the
+    fields in declaration order (positional or by name): for the hot paths, where the
+    ``**fields`` call of :func:`_make` is a fifth of a node's cost. Generated from
+    ``cls.model_fields``, so it cannot miss or misname a field."""
+    names = list(cls.model_fields)
+    fields = ", ".join(f"{name!r}: {name}" for name in names)
+    code = (
+        f"def make({', '.join(names)}):\n"
+        "    node = _new_(cls_)\n"
+        f"    _set_(node, '__dict__', {{{fields}}})\n"
+        "    _set_(node, '__pydantic_fields_set__', fields_set_)\n"
+        "    _set_(node, '__pydantic_extra__', None)\n"
+        "    _set_(node, '__pydantic_private__', None)\n"
+        "    return node\n"
+    )
+    namespace = {"_new_": _new, "_set_": _set, "cls_": cls, "fields_set_": _FIELDS[cls]}
+    exec(code, namespace)  # noqa: S102 - the code is built from the class's field names only
+    make = namespace["make"]
+    make.__name__ = make.__qualname__ = f"make_{cls.__name__}"
+    return make
 
 
 _set = object.__setattr__
@@ -586,31 +610,39 @@ def _read_key_line(text: str, position: int):
     if found is None:
         return None
     path = _builder.source.path
-    end = found.end()
+    # Offsets from `regs` (every group's span in one tuple) and strings by slicing:
+    # this runs once per key of a big motion, so it avoids a call per group.
+    (_, end), (time0, time1), (unit0, unit1), (body0, body1) = found.regs
     assignments = []
-    body = found.start("body")
-    if body >= 0:
-        for item in _ASSIGNMENT.finditer(text, body, found.end("body")):
-            name_start, axis_end = item.start("name"), item.end("axis")
-            target = _make(
-                ast.DofRef,
-                span=Span(path, name_start, axis_end),
-                joint=_make(ast.Ident, span=Span(path, name_start, item.end("name")), value=item.group("name")),
-                dof=item.group("axis"),
-            )
-            value = _quantity(path, item)
-            if item.start("minus") >= 0:
-                value = _make(ast.Neg, span=Span(path, item.start("minus"), value.span[2]), operand=value)
-                _builder.depths[id(value)] = 2
-            assignments.append(_make(ast.Assignment, span=Span(path, name_start, value.span[2]), target=target, value=value))
-    node = _make(ast.KeyDecl, span=Span(path, position, end), time=_quantity(path, found), assignments=assignments)
-    return node, end
+    if body0 >= 0:
+        depths = _builder.depths
+        for item in _ASSIGNMENT.finditer(text, body0, body1):
+            _, (name0, name1), (_, axis1), (minus0, _), (number0, number1), (unit0_, unit1_) = item.regs
+            stop = unit1_ if unit0_ >= 0 else number1
+            value = _new_quantity(_new_span(Span, (path, number0, stop)), float(text[number0:number1]), _UNITS[text[unit0_:unit1_]] if unit0_ >= 0 else None)
+            if minus0 >= 0:
+                value = _new_neg(_new_span(Span, (path, minus0, stop)), value)
+                depths[id(value)] = 2
+            joint = _new_ident(_new_span(Span, (path, name0, name1)), _intern(text[name0:name1]))
+            target = _new_dof_ref(_new_span(Span, (path, name0, axis1)), joint, _AXES[text[axis1 - 2 : axis1]])
+            assignments.append(_new_assignment(_new_span(Span, (path, name0, stop)), target, value))
+    stop = unit1 if unit0 >= 0 else time1
+    time = _new_quantity(_new_span(Span, (path, time0, stop)), float(text[time0:time1]), _UNITS[text[unit0:unit1]] if unit0 >= 0 else None)
+    return _new_key_decl(_new_span(Span, (path, position, end)), time, assignments), end
 
 
-def _quantity(path: str, found) -> ast.Quantity:
-    unit = found.group("unit")
-    stop = found.end("unit") if unit is not None else found.end("number")
-    return _make(ast.Quantity, span=Span(path, found.start("number"), stop), value=float(found.group("number")), unit=unit)
+# The words a key line's units and axes can be, each kept once (a big motion would
+# otherwise hold a copy of `deg` per key).
+_UNITS = {unit: unit for unit in ("cycle", "deg", "rad", "cm", "mm", "ms", "kg", "Hz", "BM", "in", "m", "s", "H", "%")}
+_AXES = {axis: axis for axis in ("rx", "ry", "rz", "tx", "ty", "tz")}
+_intern = sys.intern
+_new_span = tuple.__new__  # Span(path, start, end) without the namedtuple's Python-level __new__
+_new_quantity = _maker(ast.Quantity)
+_new_neg = _maker(ast.Neg)
+_new_ident = _maker(ast.Ident)
+_new_dof_ref = _maker(ast.DofRef)
+_new_assignment = _maker(ast.Assignment)
+_new_key_decl = _maker(ast.KeyDecl)
 
 
 _SHORTCUTS = {"KEY": ("key_decl", _read_key_line)}
