@@ -54,15 +54,6 @@ _KEPT_TERMINALS = frozenset(
 )
 
 
-class _Meta:
-    """The span of the rule being reduced, as byte offsets."""
-
-    __slots__ = ("start", "end")
-
-    def __init__(self, start: int, end: int):
-        self.start, self.end = start, end
-
-
 class _Seq(list):
     """A list result (e.g. parameters) that remembers the bytes it spans."""
 
@@ -74,12 +65,14 @@ def _rule(method):
     """Wrap a builder method: compute the span over all children, drop keyword tokens.
 
     Children are lark Tokens (character offsets, converted here), AST nodes or _Seq
-    lists (byte offsets already). This runs once per reduction, so it avoids calls.
+    lists (byte offsets already). The method gets the rule's :class:`Span` (its
+    ``meta``: the span of its node, or ``.start``/``.end`` for a list) and the kept
+    children. This runs once per reduction, so it avoids calls.
     """
 
     def callback(self, children):
         if not children:
-            return method(self, _Meta(0, 0), children)
+            return method(self, _new_span(Span, (self.source.path, 0, 0)), children)
         first, last = children[0], children[-1]
         to_byte = self.to_byte
         if type(first) is Token:
@@ -95,7 +88,7 @@ def _rule(method):
         else:
             end = last.span[2]
         kept = [c for c in children if type(c) is not Token or c.type in _KEPT_TERMINALS]
-        return method(self, _Meta(start, end), kept)
+        return method(self, _new_span(Span, (self.source.path, start, end)), kept)
 
     callback.__name__ = method.__name__
     return callback
@@ -147,6 +140,7 @@ def _maker(cls):
 
 _set = object.__setattr__
 _new = object.__new__
+_new_span = tuple.__new__  # Span(path, start, end) without the namedtuple's Python-level __new__
 # One shared fields-set per class: every field is always given by the parser.
 _FIELDS = {
     cls: set(cls.model_fields)
@@ -162,9 +156,6 @@ class _Builder:
     to_byte = None  # None for ASCII sources, where characters and bytes coincide
 
     # -- helpers
-    def _span(self, meta: _Meta) -> Span:
-        return Span(self.source.path, meta.start, meta.end)
-
     def _tok(self, token: Token) -> Span:
         return self.source.span(token.start_pos, token.end_pos)
 
@@ -179,7 +170,7 @@ class _Builder:
         (target,) = children
         kind = "path" if target.type == "STRING" else "module"
         value = _unquote(target) if kind == "path" else str(target)
-        return _make(ast.UseDecl, span=self._span(meta), target=_make(ast.Ident, span=self._tok(target), value=value), kind=kind)
+        return _make(ast.UseDecl, span=meta, target=_make(ast.Ident, span=self._tok(target), value=value), kind=kind)
 
     def module_name(self, meta, names):
         return Token("NAME", ".".join(str(n) for n in names), start_pos=names[0].start_pos, end_pos=names[-1].end_pos)
@@ -188,7 +179,7 @@ class _Builder:
     def skeleton_decl(self, meta, children):
         name, *rest = children
         params = rest.pop(0) if rest and isinstance(rest[0], list) else []
-        return _make(ast.SkeletonDecl, span=self._span(meta), name=self._ident(name), params=params, items=rest)
+        return _make(ast.SkeletonDecl, span=meta, name=self._ident(name), params=params, items=rest)
 
     def param_list(self, meta, children):
         params = _Seq(c for c in children if c is not None)
@@ -197,18 +188,18 @@ class _Builder:
 
     def param(self, meta, children):
         name, default = children
-        return _make(ast.Param, span=self._span(meta), name=self._ident(name), default=default)
+        return _make(ast.Param, span=meta, name=self._ident(name), default=default)
 
     def table_decl(self, meta, children):
-        return _make(ast.TableDecl, span=self._span(meta), name=self._ident(children[0]))
+        return _make(ast.TableDecl, span=meta, name=self._ident(children[0]))
 
     def profile_decl(self, meta, children):
-        return _make(ast.ProfileDecl, span=self._span(meta), name=self._ident(children[0]))
+        return _make(ast.ProfileDecl, span=meta, name=self._ident(children[0]))
 
     # -- joints
     def joint_decl(self, meta, children):
         name, parent, *items = children
-        return _make(ast.JointDecl, span=self._span(meta), name=self._ident(name), parent=parent, items=items)
+        return _make(ast.JointDecl, span=meta, name=self._ident(name), parent=parent, items=items)
 
     def root_parent(self, meta, children):
         return None
@@ -217,180 +208,180 @@ class _Builder:
         return self._ident(children[0])
 
     def at_decl(self, meta, children):
-        return _make(ast.AtDecl, span=self._span(meta), target=children[0])
+        return _make(ast.AtDecl, span=meta, target=children[0])
 
     def end_ref(self, meta, children):
         segment = self._ident(children[0]) if children else None
-        return _make(ast.EndRef, span=self._span(meta), segment=segment)
+        return _make(ast.EndRef, span=meta, segment=segment)
 
     def dh_decl(self, meta, params):
-        return _make(ast.DhDecl, span=self._span(meta), params=params)
+        return _make(ast.DhDecl, span=meta, params=params)
 
     def dh_param(self, meta, children):
         name, value = children
-        return _make(ast.DhParam, span=self._span(meta), name=str(name), value=value)
+        return _make(ast.DhParam, span=meta, name=str(name), value=value)
 
     def orient_decl(self, meta, children):
         axis, angle = children
-        return _make(ast.OrientDecl, span=self._span(meta), axis=axis, angle=angle)
+        return _make(ast.OrientDecl, span=meta, axis=axis, angle=angle)
 
     def dof_decl(self, meta, dofs):
-        return _make(ast.DofDecl, span=self._span(meta), dofs=dofs)
+        return _make(ast.DofDecl, span=meta, dofs=dofs)
 
     def dof_spec(self, meta, children):
         axis = children[0]
         limits = children[1] if len(children) > 1 else None
-        return _make(ast.DofSpec, span=self._span(meta), axis=str(axis), limits=limits)
+        return _make(ast.DofSpec, span=meta, axis=str(axis), limits=limits)
 
     def limits(self, meta, children):
         lo, hi = children
-        return _make(ast.Limits, span=self._span(meta), lo=lo, hi=hi)
+        return _make(ast.Limits, span=meta, lo=lo, hi=hi)
 
     # -- segments and sites
     def segment_decl(self, meta, children):
         name, *items = children
-        return _make(ast.SegmentDecl, span=self._span(meta), name=self._ident(name), items=items)
+        return _make(ast.SegmentDecl, span=meta, name=self._ident(name), items=items)
 
     def length_decl(self, meta, children):
-        return _make(ast.LengthDecl, span=self._span(meta), value=children[0])
+        return _make(ast.LengthDecl, span=meta, value=children[0])
 
     def direction_decl(self, meta, children):
-        return _make(ast.DirectionDecl, span=self._span(meta), value=children[0])
+        return _make(ast.DirectionDecl, span=meta, value=children[0])
 
     def mass_decl(self, meta, children):
-        return _make(ast.MassDecl, span=self._span(meta), value=children[0])
+        return _make(ast.MassDecl, span=meta, value=children[0])
 
     def com_decl(self, meta, children):
-        return _make(ast.ComDecl, span=self._span(meta), value=children[0])
+        return _make(ast.ComDecl, span=meta, value=children[0])
 
     def gyration_decl(self, meta, children):
         about = str(children[1]) if len(children) > 1 else "com"
-        return _make(ast.GyrationDecl, span=self._span(meta), value=children[0], about=about)
+        return _make(ast.GyrationDecl, span=meta, value=children[0], about=about)
 
     def gyration_about(self, meta, children):
         return children[0]
 
     def site_decl(self, meta, children):
         name, target, *original = children
-        return _make(ast.SiteDecl, span=self._span(meta), name=self._ident(name), target=target, original=original[0] if original else None)
+        return _make(ast.SiteDecl, span=meta, name=self._ident(name), target=target, original=original[0] if original else None)
 
     def original_decl(self, meta, children):
         return children[0]
 
     def original_name(self, meta, children):
-        return _make(ast.OriginalDecl, span=self._span(meta), name=_unquote(children[0]))
+        return _make(ast.OriginalDecl, span=meta, name=_unquote(children[0]))
 
     def mirror_decl(self, meta, children):
-        return _make(ast.MirrorDecl, span=self._span(meta), joint=self._ident(children[0]))
+        return _make(ast.MirrorDecl, span=meta, joint=self._ident(children[0]))
 
     # -- motions
     def motion_decl(self, meta, children):
         name, skeleton, *items = children
         return _make(ast.MotionDecl, 
-            span=self._span(meta), name=self._ident(name), skeleton=self._ident(skeleton), items=items
+            span=meta, name=self._ident(name), skeleton=self._ident(skeleton), items=items
         )
 
     def duration_decl(self, meta, children):
-        return _make(ast.DurationDecl, span=self._span(meta), value=children[0])
+        return _make(ast.DurationDecl, span=meta, value=children[0])
 
     def loop_decl(self, meta, children):
-        return _make(ast.LoopDecl, span=self._span(meta), mode=str(children[0]))
+        return _make(ast.LoopDecl, span=meta, mode=str(children[0]))
 
     def interpolate_decl(self, meta, children):
-        return _make(ast.InterpolateDecl, span=self._span(meta), kind=str(children[0]))
+        return _make(ast.InterpolateDecl, span=meta, kind=str(children[0]))
 
     def key_decl(self, meta, children):
         time, *assignments = children
-        return _make(ast.KeyDecl, span=self._span(meta), time=time, assignments=[a for a in assignments if a is not None])
+        return _make(ast.KeyDecl, span=meta, time=time, assignments=[a for a in assignments if a is not None])
 
     def assignment(self, meta, children):
         target, value = children
-        return _make(ast.Assignment, span=self._span(meta), target=target, value=value)
+        return _make(ast.Assignment, span=meta, target=target, value=value)
 
     def dof_ref(self, meta, children):
         joint, dof = children
-        return _make(ast.DofRef, span=self._span(meta), joint=self._ident(joint), dof=str(dof))
+        return _make(ast.DofRef, span=meta, joint=self._ident(joint), dof=str(dof))
 
     def rate_decl(self, meta, children):
-        return _make(ast.RateDecl, span=self._span(meta), value=children[0])
+        return _make(ast.RateDecl, span=meta, value=children[0])
 
     def channels_decl(self, meta, channels):
-        return _make(ast.ChannelsDecl, span=self._span(meta), channels=channels)
+        return _make(ast.ChannelsDecl, span=meta, channels=channels)
 
     def channel(self, meta, children):
         target, unit = children
-        return _make(ast.Channel, span=self._span(meta), target=target, unit=str(unit))
+        return _make(ast.Channel, span=meta, target=target, unit=str(unit))
 
     def frames_decl(self, meta, children):
         (table,) = children
         values, problem = read_frame_table(self.source, table.start_pos, str(table))
         if problem is not None:
             raise _StopParse(problem)
-        return _make(ast.FramesDecl, span=self._span(meta), values=values)
+        return _make(ast.FramesDecl, span=meta, values=values)
 
     # -- motion algebra (optional parts are told apart by type: keywords are dropped)
     def from_decl(self, meta, children):
-        return _make(ast.FromDecl, span=self._span(meta), source=children[0])
+        return _make(ast.FromDecl, span=meta, source=children[0])
 
     def motion_atom(self, meta, children):  # a parenthesised motion expression
         return children[0]
 
     def motion_ref(self, meta, children):
-        return _make(ast.MotionRef, span=self._span(meta), name=self._ident(children[0]))
+        return _make(ast.MotionRef, span=meta, name=self._ident(children[0]))
 
     def crossfade(self, meta, children):
-        return _make(ast.Crossfade, span=self._span(meta), value=children[0])
+        return _make(ast.Crossfade, span=meta, value=children[0])
 
     def carry(self, meta, children):
-        return _make(ast.Carry, span=self._span(meta), mode=str(children[0]))
+        return _make(ast.Carry, span=meta, mode=str(children[0]))
 
     def stride(self, meta, children):
-        return _make(ast.Stride, span=self._span(meta), value=children[0])
+        return _make(ast.Stride, span=meta, value=children[0])
 
     def layer_weight(self, meta, children):
-        return _make(ast.LayerWeight, span=self._span(meta), value=children[0])
+        return _make(ast.LayerWeight, span=meta, value=children[0])
 
     def relative(self, meta, children):
-        return _make(ast.Relative, span=self._span(meta), to=str(children[0]))
+        return _make(ast.Relative, span=meta, to=str(children[0]))
 
     def sequence_expr(self, meta, children):
         first, second, *options = children
         crossfade = _option(options, ast.Crossfade)
         carry = _option(options, ast.Carry)
-        return _make(ast.SequenceExpr, span=self._span(meta), first=first, second=second, crossfade=crossfade, carry=carry)
+        return _make(ast.SequenceExpr, span=meta, first=first, second=second, crossfade=crossfade, carry=carry)
 
     def mirror_expr(self, meta, children):
-        return _make(ast.MirrorExpr, span=self._span(meta), motion=children[0])
+        return _make(ast.MirrorExpr, span=meta, motion=children[0])
 
     def reverse_expr(self, meta, children):
-        return _make(ast.ReverseExpr, span=self._span(meta), motion=children[0])
+        return _make(ast.ReverseExpr, span=meta, motion=children[0])
 
     def speed_expr(self, meta, children):
         motion, factor = children
-        return _make(ast.SpeedExpr, span=self._span(meta), motion=motion, factor=factor)
+        return _make(ast.SpeedExpr, span=meta, motion=motion, factor=factor)
 
     def trim_expr(self, meta, children):
         motion, start, end = children
-        return _make(ast.TrimExpr, span=self._span(meta), motion=motion, start=start, end=end)
+        return _make(ast.TrimExpr, span=meta, motion=motion, start=start, end=end)
 
     def offset_expr(self, meta, children):
         motion, shift = children
-        return _make(ast.OffsetExpr, span=self._span(meta), motion=motion, shift=shift)
+        return _make(ast.OffsetExpr, span=meta, motion=motion, shift=shift)
 
     def repeat_expr(self, meta, children):
         motion, count, *options = children
         stride = _option(options, ast.Stride)
         carry = _option(options, ast.Carry)
-        return _make(ast.RepeatExpr, span=self._span(meta), motion=motion, count=count, stride=stride, carry=carry)
+        return _make(ast.RepeatExpr, span=meta, motion=motion, count=count, stride=stride, carry=carry)
 
     def blend_expr(self, meta, items):
-        return _make(ast.BlendExpr, span=self._span(meta), items=items)
+        return _make(ast.BlendExpr, span=meta, items=items)
 
     def blend_item(self, meta, children):
         motion, *weight = children
         weight = weight[0] if weight else None
         keys = weight if isinstance(weight, list) else None
-        return _make(ast.BlendItem, span=self._span(meta), motion=motion, weight=None if keys is not None else weight, keys=keys)
+        return _make(ast.BlendItem, span=meta, motion=motion, weight=None if keys is not None else weight, keys=keys)
 
     def weight_keys(self, meta, keys):
         out = _Seq(keys)
@@ -399,56 +390,56 @@ class _Builder:
 
     def weight_key(self, meta, children):
         time, weight = children
-        return _make(ast.WeightKey, span=self._span(meta), time=time, weight=weight)
+        return _make(ast.WeightKey, span=meta, time=time, weight=weight)
 
     def layer_expr(self, meta, children):
         base, additive, *options = children
         weight = _option(options, ast.LayerWeight)
         relative = _option(options, ast.Relative)
-        return _make(ast.LayerExpr, span=self._span(meta), base=base, additive=additive, weight=weight, relative=relative)
+        return _make(ast.LayerExpr, span=meta, base=base, additive=additive, weight=weight, relative=relative)
 
     def mask_expr(self, meta, children):
         base, *parts = children
-        return _make(ast.MaskExpr, span=self._span(meta), base=base, parts=parts)
+        return _make(ast.MaskExpr, span=meta, base=base, parts=parts)
 
     def mask_part(self, meta, children):
         motion, joint = children
-        return _make(ast.MaskPart, span=self._span(meta), motion=motion, joint=self._ident(joint))
+        return _make(ast.MaskPart, span=meta, motion=motion, joint=self._ident(joint))
 
     def retarget_pair(self, meta, children):
         target, source = children
-        return _make(ast.RetargetPair, span=self._span(meta), target=self._ident(target), source=self._ident(source))
+        return _make(ast.RetargetPair, span=meta, target=self._ident(target), source=self._ident(source))
 
     def retarget_expr(self, meta, children):
         motion, *pairs = children
-        return _make(ast.RetargetExpr, span=self._span(meta), motion=motion, pairs=pairs)
+        return _make(ast.RetargetExpr, span=meta, motion=motion, pairs=pairs)
 
     # -- constraints
     def at_time(self, meta, children):
-        return _make(ast.AtTime, span=self._span(meta), time=children[0])
+        return _make(ast.AtTime, span=meta, time=children[0])
 
     def interval(self, meta, children):
         start, end = children
-        return _make(ast.Interval, span=self._span(meta), start=start, end=end)
+        return _make(ast.Interval, span=meta, start=start, end=end)
 
     def relative_point(self, meta, children):
         anchor, *offset = children
-        return _make(ast.RelativePoint, span=self._span(meta), anchor=self._ident(anchor), offset=offset[0] if offset else None)
+        return _make(ast.RelativePoint, span=meta, anchor=self._ident(anchor), offset=offset[0] if offset else None)
 
     def orientation(self, meta, children):
         axis, angle = children
-        return _make(ast.Orientation, span=self._span(meta), axis=axis, angle=angle)
+        return _make(ast.Orientation, span=meta, axis=axis, angle=angle)
 
     def weight_option(self, meta, children):
-        return _make(ast.WeightOption, span=self._span(meta), value=children[0])
+        return _make(ast.WeightOption, span=meta, value=children[0])
 
     def moving_option(self, meta, children):
         (inner,) = children
-        _set(inner, "span", self._span(meta))
+        _set(inner, "span", meta)
         return inner
 
     def moving_body(self, meta, children):
-        return _make(ast.MovingOption, span=self._span(meta), kind="body", root_translation=not children, start=None, end=None)
+        return _make(ast.MovingOption, span=meta, kind="body", root_translation=not children, start=None, end=None)
 
     def root_fixed(self, meta, children):
         marker = _Seq()  # a span-carrying stand-in: `except root translation` was written
@@ -456,39 +447,39 @@ class _Builder:
         return marker
 
     def moving_root(self, meta, children):
-        return _make(ast.MovingOption, span=self._span(meta), kind="root", root_translation=True, start=None, end=None)
+        return _make(ast.MovingOption, span=meta, kind="root", root_translation=True, start=None, end=None)
 
     def moving_chain(self, meta, children):
         start, end = children
-        return _make(ast.MovingOption, span=self._span(meta), kind="chain", root_translation=True, start=self._ident(start), end=self._ident(end))
+        return _make(ast.MovingOption, span=meta, kind="chain", root_translation=True, start=self._ident(start), end=self._ident(end))
 
     def plant_decl(self, meta, children):
         target, interval, *options = children
-        return _make(ast.PlantDecl, span=self._span(meta), target=self._ident(target), interval=interval, options=options)
+        return _make(ast.PlantDecl, span=meta, target=self._ident(target), interval=interval, options=options)
 
     def pin_decl(self, meta, children):
         target, point, interval, *options = children
-        return _make(ast.PinDecl, span=self._span(meta), target=self._ident(target), point=point, interval=interval, options=options)
+        return _make(ast.PinDecl, span=meta, target=self._ident(target), point=point, interval=interval, options=options)
 
     def reach_decl(self, meta, children):
         target, point, when, *rest = children
         orientation = rest.pop(0) if rest and isinstance(rest[0], ast.Orientation) else None
-        return _make(ast.ReachDecl, span=self._span(meta), target=self._ident(target), point=point, when=when, orientation=orientation, options=rest)
+        return _make(ast.ReachDecl, span=meta, target=self._ident(target), point=point, when=when, orientation=orientation, options=rest)
 
     def floor_decl(self, meta, children):
         targets = [c for c in children if type(c) is Token]
         rest = [c for c in children if type(c) is not Token]
         interval = rest.pop(0) if rest and isinstance(rest[0], ast.Interval) else None
-        return _make(ast.FloorDecl, span=self._span(meta), targets=[self._ident(t) for t in targets], interval=interval, options=rest)
+        return _make(ast.FloorDecl, span=meta, targets=[self._ident(t) for t in targets], interval=interval, options=rest)
 
     # -- expressions
     def quantity(self, meta, children):
         number = children[0]
         unit = str(children[1]) if len(children) > 1 and children[1] is not None else None
-        return _make(ast.Quantity, span=self._span(meta), value=float(number), unit=unit)
+        return _make(ast.Quantity, span=meta, value=float(number), unit=unit)
 
     def name_ref(self, meta, children):
-        return _make(ast.NameRef, span=self._span(meta), name=str(children[0]))
+        return _make(ast.NameRef, span=meta, name=str(children[0]))
 
     def _deeper(self, node, *operands):
         """Record ``node``'s nesting depth (one more than its deepest operand) and stop
@@ -513,14 +504,14 @@ class _Builder:
     def _binop(op):
         def build(self, meta, children):
             left, right = children
-            return self._deeper(_make(ast.BinOp, span=self._span(meta), op=op, left=left, right=right), left, right)
+            return self._deeper(_make(ast.BinOp, span=meta, op=op, left=left, right=right), left, right)
 
         return build
 
     add, sub, mul, div = _binop("+"), _binop("-"), _binop("*"), _binop("/")
 
     def neg(self, meta, children):
-        return self._deeper(_make(ast.Neg, span=self._span(meta), operand=children[0]), children[0])
+        return self._deeper(_make(ast.Neg, span=meta, operand=children[0]), children[0])
 
     def unary_plus(self, meta, children):
         return children[0]
@@ -530,7 +521,7 @@ class _Builder:
 
     def vector(self, meta, children):
         *components, unit = children if len(children) == 4 else (*children, None)
-        return _make(ast.Vector, span=self._span(meta), components=components, unit=str(unit) if unit else None)
+        return _make(ast.Vector, span=meta, components=components, unit=str(unit) if unit else None)
 
 
 for _name, _method in list(vars(_Builder).items()):
@@ -636,7 +627,6 @@ def _read_key_line(text: str, position: int):
 _UNITS = {unit: unit for unit in ("cycle", "deg", "rad", "cm", "mm", "ms", "kg", "Hz", "BM", "in", "m", "s", "H", "%")}
 _AXES = {axis: axis for axis in ("rx", "ry", "rz", "tx", "ty", "tz")}
 _intern = sys.intern
-_new_span = tuple.__new__  # Span(path, start, end) without the namedtuple's Python-level __new__
 _new_quantity = _maker(ast.Quantity)
 _new_neg = _maker(ast.Neg)
 _new_ident = _maker(ast.Ident)
