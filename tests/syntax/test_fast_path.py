@@ -63,7 +63,7 @@ def key_lines(rng: random.Random, n: int) -> list[str]:
 
 
 @pytest.mark.parametrize("seed", range(6))
-def test_generated_key_lines_parse_to_the_same_ast_with_spans(seed):
+def test_generated_key_lines_parse_to_the_same_ast_with_spans(seed, monkeypatch):
     rng = random.Random(seed)
     lines = key_lines(rng, 300)
     ok = []
@@ -76,9 +76,12 @@ def test_generated_key_lines_parse_to_the_same_ast_with_spans(seed):
         ok.append(line)
     assert len(ok) > 100  # most generated lines are valid
     text = SKELETON + "motion m of S {\n  duration 1 s\n" + "".join(ok) + "}\n"
+    results = []
+    name, read = parser._SHORTCUTS["KEY"]
+    monkeypatch.setitem(parser._SHORTCUTS, "KEY", (name, lambda *args: results.append(read(*args)) or results[-1]))
     assert fast_parse(text).to_json() == slow_parse(text).to_json()
-    taken = sum(1 for line in ok if parser._KEY_LINE.match(line.strip()))
-    assert 0 < taken < len(ok)  # both the one-match reader and the fallback were exercised
+    taken = sum(1 for result in results if result is not None)
+    assert len(results) == len(ok) and 0 < taken < len(ok)  # both the key reader and the fallback were exercised
 
 
 def test_every_example_and_stdlib_file_parses_the_same():
@@ -170,3 +173,61 @@ def test_nodes_from_the_generated_makers_are_ordinary_nodes():
     assert made.model_copy() == made and repr(made) == repr(built)
     key = parser._new_key_decl(span, made, [])
     assert key.to_json() == ast.KeyDecl(span=span, time=built, assignments=[]).to_json()
+
+
+GAPS = ["", " ", "\t", "\n", "\r\n", "\r", " // c\n", "// x // y\n", "/* c */", "/***/", "/* a /* b **/", "/*\n*/", " /* * / */ "]
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_keys_with_gaps_and_comments_between_any_tokens(seed, monkeypatch):
+    """The key reader skips the lexer's gaps (white space, both comment forms, every
+    line end) between any two tokens of a key: the same AST and spans as lark's loop,
+    and it takes most of these keys (only sign and expression forms are left to the
+    token path)."""
+    rng = random.Random(100 + seed)
+
+    def gap(required=False):
+        found = rng.choice(GAPS)
+        return found or (" " if required else "")
+
+    keys = []
+    for _ in range(150):
+        parts = [f"key{gap(True)}{rng.choice(['0', '1.5', '.25', '2e1'])}{gap()}{rng.choice(['', 's', 'ms', '%'])}{gap()}{{{gap()}"]
+        count = rng.randint(0, 3)
+        for i in range(count):
+            sign = rng.choice(["", "", f"-{gap()}"])
+            unit = rng.choice(["", f"{gap(True)}deg", "deg", f"{gap()}%", f"{gap(True)}rad"])
+            separator = (rng.choice([";", ","]) + gap()) if i < count - 1 or rng.random() < 0.3 else ""
+            parts.append(f"{rng.choice(['pelvis', 'knee'])}{gap()}.{gap()}{rng.choice(['rx', 'ry', 'tz'])}{gap()}={gap()}{sign}{rng.choice(['5', '0.5', '12'])}{unit}{gap()}{separator}")
+        parts.append("}\n")
+        keys.append("  " + "".join(parts))
+    ok = []
+    for key in keys:
+        text = SKELETON + "motion m of S {\n" + key + "}\n"
+        try:
+            slow_parse(text)
+        except Exception:
+            continue
+        ok.append(key)
+    assert len(ok) > 100
+    results = []
+    name, read = parser._SHORTCUTS["KEY"]
+    monkeypatch.setitem(parser._SHORTCUTS, "KEY", (name, lambda *args: results.append(read(*args)) or results[-1]))
+    text = SKELETON + "motion m of S {\n" + "".join(ok) + "}\n"
+    assert fast_parse(text).to_json() == slow_parse(text).to_json()
+    assert len(results) == len(ok) and sum(r is not None for r in results) > 0.9 * len(ok)
+
+
+def test_an_inlined_list_grows_in_place():
+    """`list _item` rules (a motion's items, a skeleton's joints) splice into the
+    list built so far without copying it, as lark's own filter does: a copy per item
+    made a big motion's parse quadratic."""
+    from vhdsl.syntax.driver import Inline, _splice
+
+    grown = Inline(["a", "b"])
+    for pattern in [(True, True), (True, False), (True, False, True)]:
+        children = [grown, Inline(["c"]), Inline(["d"])][: len(pattern)]
+        assert _splice(pattern, inline=True)(children) is grown
+    assert grown == ["a", "b", "c", "c", "c", "d"]
+    plain = _splice((True, False), inline=False)([Inline(["x"]), "y"])
+    assert type(plain) is list and plain == ["x", "y"]

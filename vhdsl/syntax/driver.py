@@ -55,16 +55,28 @@ def _splice(pattern: tuple[bool, ...], inline: bool):
     child is spliced (a list growing by left recursion: ``list SEP item``), that
     child's Inline grows in place, as lark reuses its Tree's list; any other rule gets
     a new plain list."""
-    if inline and pattern[0] and not any(pattern[1:]):
+    if inline and pattern[0]:
         if len(pattern) == 1:
             return lambda children: children[0]
+        if not any(pattern[1:]):
+            def grow(children):
+                out = children[0]
+                out += children[1:]
+                return out
 
-        def grow(children):
+            return grow
+        rest = tuple(enumerate(pattern))[1:]
+
+        def grow_spliced(children):  # `list _item`: never copy the growing list
             out = children[0]
-            out += children[1:]
+            for index, spliced in rest:
+                if spliced:
+                    out += children[index]
+                else:
+                    out.append(children[index])
             return out
 
-        return grow
+        return grow_spliced
 
     def splice(children):
         out = []

@@ -567,62 +567,66 @@ def lark_parser() -> Lark:
     return _parser
 
 
-# ---------------------------------------------------------------------- the key line
-# Keyed motions are the bulk of big files, and nearly every key is one line of
-# `key TIME { joint.dof = [-]NUMBER UNIT; ... }`. That form is read here with one regex
-# match and built into exactly the nodes (and spans) the rules key_decl, assignment,
-# dof_ref, quantity and neg build (tests/syntax/test_fast_path.py compares the two on
-# generated keys). Anything else — a comment or a line break inside, an expression, a
-# name that the lexer would not read as NAME.DOF_AXIS — does not match, and the key is
-# parsed token by token. Only for ASCII text, where character and byte offsets agree.
+# ---------------------------------------------------------------------- the key
+# Keyed motions are the bulk of big files, and nearly every key is
+# `key TIME { joint.dof = [-]NUMBER [UNIT]; ... }`, on one line or (as `vhc fmt` lays
+# out a long key) over several, with comments anywhere between its tokens. That form is
+# read here by a few regex matches (the head, then one per assignment) and built into
+# exactly the nodes and spans the rules key_decl, assignment, dof_ref, quantity and neg
+# build (tests/syntax/test_fast_path.py compares the two on generated keys). Anything
+# else (an expression, a sign other than one `-`, a missing separator) does not match,
+# and the key is parsed token by token. Only for ASCII text, where character and byte
+# offsets agree.
+#
+# The gap between two tokens is the lexer's (white space, `//` and `/* */` comments),
+# written so that a failing match cannot backtrack through it in more than one way: a
+# line comment runs to its line's end, a block comment is the unrolled
+# `/* ... */` (the shortest, as the lexer's), and an optional unit is followed by its
+# own gap rather than sharing one with what comes next.
 _NUM = r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
 _UNIT = r"(?:(?:cycle|deg|rad|cm|mm|ms|kg|Hz|BM|in|m|s|H)(?![A-Za-z0-9_])|%)"
-
-
-def _assignment_pattern(groups: bool) -> str:
-    """`joint.dof = [-]NUMBER [UNIT]`, with named groups or without (to repeat it)."""
-    g = (lambda name: f"?P<{name}>") if groups else (lambda name: "?:")
-    return (
-        rf"({g('name')}[A-Za-z_][A-Za-z0-9_]*)\.({g('axis')}[rt][xyz])(?![A-Za-z0-9_])[ \t]*=[ \t]*"
-        rf"({g('minus')}-[ \t]*)?({g('number')}{_NUM})(?:[ \t]*({g('unit')}{_UNIT}))?"
-    )
-
-
-_ONE = _assignment_pattern(groups=False)
-_KEY_LINE = re.compile(
-    rf"key[ \t]+(?P<number>{_NUM})(?:[ \t]*(?P<unit>{_UNIT}))?[ \t]*\{{[ \t]*"
-    rf"(?P<body>{_ONE}(?:[ \t]*[;,][ \t]*{_ONE})*(?:[ \t]*[;,])?)?[ \t]*\}}"
+_GAP = r"(?:[ \t\r\n\f\ufeff]|//[^\r\n]*(?![^\r\n])|/\*[^*]*\*+(?:[^/*][^*]*\*+)*/)*"
+_KEY_HEAD = re.compile(rf"key(?![A-Za-z0-9_]){_GAP}(?P<number>{_NUM}){_GAP}(?:(?P<unit>{_UNIT}){_GAP})?\{{{_GAP}")
+_ASSIGNMENT = re.compile(
+    rf"(?P<name>[A-Za-z_][A-Za-z0-9_]*){_GAP}\.{_GAP}(?P<axis>[rt][xyz])(?![A-Za-z0-9_]){_GAP}={_GAP}"
+    rf"(?P<minus>-{_GAP})?(?P<number>{_NUM}){_GAP}(?:(?P<unit>{_UNIT}){_GAP})?(?:(?P<sep>[;,]){_GAP})?"
 )
-_ASSIGNMENT = re.compile(_assignment_pattern(groups=True))
 
 
-def _read_key_line(text: str, position: int):
-    found = _KEY_LINE.match(text, position)
-    if found is None:
+def _read_key(text: str, position: int):
+    """The KeyDecl of the key at ``position`` and where it ends, or None to leave it
+    to the token-by-token parse."""
+    head = _KEY_HEAD.match(text, position)
+    if head is None:
         return None
     path = _builder.source.path
     # Offsets from `regs` (every group's span in one tuple) and strings by slicing:
-    # this runs once per key of a big motion, so it avoids a call per group.
-    (_, end), (time0, time1), (unit0, unit1), (body0, body1) = found.regs
+    # this runs once per key and assignment of a big motion, so it avoids a call per group.
+    (_, at), (time0, time1), (unit0, unit1) = head.regs
     assignments = []
-    if body0 >= 0:
-        depths = _builder.depths
-        for item in _ASSIGNMENT.finditer(text, body0, body1):
-            _, (name0, name1), (_, axis1), (minus0, _), (number0, number1), (unit0_, unit1_) = item.regs
-            stop = unit1_ if unit0_ >= 0 else number1
-            value = _new_quantity(_new_span(Span, (path, number0, stop)), float(text[number0:number1]), _UNITS[text[unit0_:unit1_]] if unit0_ >= 0 else None)
-            if minus0 >= 0:
-                value = _new_neg(_new_span(Span, (path, minus0, stop)), value)
-                depths[id(value)] = 2
-            joint = _new_ident(_new_span(Span, (path, name0, name1)), _intern(text[name0:name1]))
-            target = _new_dof_ref(_new_span(Span, (path, name0, axis1)), joint, _AXES[text[axis1 - 2 : axis1]])
-            assignments.append(_new_assignment(_new_span(Span, (path, name0, stop)), target, value))
+    depths = _builder.depths
+    match = _ASSIGNMENT.match
+    while text[at : at + 1] != "}":
+        item = match(text, at)
+        if item is None:
+            return None
+        (_, at), (name0, name1), (_, axis1), (minus0, minus1), (number0, number1), (vunit0, vunit1), (sep0, _) = item.regs
+        stop = vunit1 if vunit0 >= 0 else number1
+        value = _new_quantity(_new_span(Span, (path, number0, stop)), float(text[number0:number1]), _UNITS[text[vunit0:vunit1]] if vunit0 >= 0 else None)
+        if minus0 >= 0:
+            value = _new_neg(_new_span(Span, (path, minus0, stop)), value)
+            depths[id(value)] = 2
+        joint = _new_ident(_new_span(Span, (path, name0, name1)), _intern(text[name0:name1]))
+        target = _new_dof_ref(_new_span(Span, (path, name0, axis1)), joint, _AXES[text[axis1 - 2 : axis1]])
+        assignments.append(_new_assignment(_new_span(Span, (path, name0, stop)), target, value))
+        if sep0 < 0 and text[at : at + 1] != "}":
+            return None  # two assignments need a separator between them
     stop = unit1 if unit0 >= 0 else time1
     time = _new_quantity(_new_span(Span, (path, time0, stop)), float(text[time0:time1]), _UNITS[text[unit0:unit1]] if unit0 >= 0 else None)
-    return _new_key_decl(_new_span(Span, (path, position, end)), time, assignments), end
+    return _new_key_decl(_new_span(Span, (path, position, at + 1)), time, assignments), at + 1
 
 
-# The words a key line's units and axes can be, each kept once (a big motion would
+# The words a key's units and axes can be, each kept once (a big motion would
 # otherwise hold a copy of `deg` per key).
 _UNITS = {unit: unit for unit in ("cycle", "deg", "rad", "cm", "mm", "ms", "kg", "Hz", "BM", "in", "m", "s", "H", "%")}
 _AXES = {axis: axis for axis in ("rx", "ry", "rz", "tx", "ty", "tz")}
@@ -635,7 +639,7 @@ _new_assignment = _maker(ast.Assignment)
 _new_key_decl = _maker(ast.KeyDecl)
 
 
-_SHORTCUTS = {"KEY": ("key_decl", _read_key_line)}
+_SHORTCUTS = {"KEY": ("key_decl", _read_key)}
 
 _fast: FastParser | None = None
 
