@@ -11,7 +11,10 @@ machine may be shared) for
 * the same dense table parsed by plain lark LALR as ordinary tokens (a reference in
   the same run: what the table would cost without the one-token design);
 
-and the wall time of ``vhc --version`` (best of 10 fresh processes).
+and the wall time of ``vhc --version`` (best of 10 fresh processes). It ends with one
+table: each measure, its goal (issue 15: structural text at 1.5 MB/s or more, i.e. about
+1.65x plain lark on an idle machine; issue 14: a million keys, 38 MB, parsed well under
+5 s, i.e. 7.6 MB/s), its anchor in the same run and the figure, with the load average.
 """
 
 from __future__ import annotations
@@ -115,7 +118,9 @@ def main() -> None:
 
     from vhdsl.syntax.grammar import grammar_text
 
-    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}; medians of 5 runs")
+    load = ' '.join(f'{x:.2f}' for x in os.getloadavg())
+    print(f"load average {load}; medians of 5 runs")
+    table = []
     lark_parser()  # build (or load) the tables outside the timings
     structural = structural_text()
     size = len(structural.encode())
@@ -128,12 +133,15 @@ def main() -> None:
     plain = Lark(grammar_text(), parser="lalr")
     reference = rate(lambda: plain.parse(structural), size)
     show("  plain lark LALR, same text", reference, f"(reference; ours / lark: {ours[0] / reference[0]:.2f}x wall, {ours[1] / reference[1]:.2f}x CPU)")
+    table.append(("structural text -> AST", "≥ 1.5 MB/s (≈ 1.65× plain lark)", f"plain lark LALR {reference[1]:.2f} MB/s", ours[1], ours[1] / reference[1], ours[1] >= 1.5))
 
     keys = keyed_text()
     size = len(keys.encode())
     module, problems = parse_source(SourceFile("keys.vh", keys))
     assert module is not None and not problems, problems
-    show("key blocks -> AST", rate(lambda: parse_source(SourceFile("k.vh", keys)), size), f"({size / 1e6:.2f} MB: a motion of {KEY_BLOCKS:,} keys)")
+    keyed = rate(lambda: parse_source(SourceFile("k.vh", keys)), size)
+    show("key blocks -> AST", keyed, f"({size / 1e6:.2f} MB: a motion of {KEY_BLOCKS:,} keys)")
+    table.append(("key blocks -> AST", "≥ 7.6 MB/s (1M keys, 38 MB, < 5 s)", f"plain lark LALR {reference[1]:.2f} MB/s (structural)", keyed[1], keyed[1] / reference[1], keyed[1] >= 7.6))
 
     dense, rows = dense_text()
     size = len(dense.encode())
@@ -159,6 +167,11 @@ def main() -> None:
         subprocess.run([sys.executable, "-m", "vhdsl", "--version"], check=True, env=env, capture_output=True)
         best = min(best, time.perf_counter() - start)
     print(f"vhc --version   : {best * 1000:7.1f} ms (best of 10, wall)")
+
+    print(f"\n| measure (CPU time, load {load}) | goal | anchor, same run | figure MB/s | ratio to anchor | holds |")
+    print("|---|---|---|---:|---:|---|")
+    for name, goal, anchor, figure, ratio, holds in table:
+        print(f"| {name} | {goal} | {anchor} | {figure:.2f} | {ratio:.2f}× | {'yes' if holds else 'no'} |")
 
 
 if __name__ == "__main__":
