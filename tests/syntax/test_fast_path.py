@@ -224,10 +224,9 @@ def test_an_inlined_list_grows_in_place():
     made a big motion's parse quadratic."""
     from vhdsl.syntax.driver import Inline, _splice
 
-    grown = Inline(["a", "b"])
-    for pattern in [(True, True), (True, False), (True, False, True)]:
-        children = [grown, Inline(["c"]), Inline(["d"])][: len(pattern)]
-        assert _splice(pattern, inline=True)(children) is grown
-    assert grown == ["a", "b", "c", "c", "c", "d"]
+    grown = Inline(["a"])
+    for pattern, rest in [((True, True), [Inline(["b"])]), ((True, False), ["c"]), ((True, False, True), ["d", Inline(["e"])])]:
+        assert _splice(pattern, inline=True)([grown, *rest]) is grown
+    assert grown == ["a", "b", "c", "d", "e"]
     plain = _splice((True, False), inline=False)([Inline(["x"]), "y"])
     assert type(plain) is list and plain == ["x", "y"]
