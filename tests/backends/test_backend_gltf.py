@@ -22,7 +22,6 @@ import base64
 import contextlib
 import io
 import json
-import math
 import struct
 import sys
 
@@ -340,30 +339,18 @@ def xite_gltf(gltf_files, gltf_expected):
     return dict(zip(keys, harness.xite_sample(entries)))
 
 
-# X_ITE's glTF import puts walk_hanim's hips, knees, ankles and toes up to 2.3e-4 H
-# (0.40 mm) off over its first ~0.02 s, where the file read by the glTF rules agrees
-# with `vhc fk` to 1e-8 H. The cause is X_ITE's, not the file's: its Rotation4 built
-# from a quaternion (x_ite 15, `Rotation4.get`) takes the angle as 2·acos(w) and
-# returns the identity when sin(angle/2) is 0. A float32 quaternion of a turn below
-# about 4.9e-4 rad has w = 1.0 exactly (cos(θ/2) rounds to 1), so X_ITE drops that turn
-# — and it loses accuracy for turns a little above it too (2·acos is ill-conditioned
-# near 1; atan2(|xyz|, w) is not). walk_hanim's retargeted pelvis (`sacroiliac`) turns
-# 4.4e-4 rad at t = 0: its key 0 is [-2.095e-4, 6.683e-5, -6.03e-6, 1.0] (58 keys of
-# the file's rotations have w = 1.0 and a turn up to 4.7e-4 rad). Evaluating the file's
-# key-0 pose with X_ITE's conversion reproduces X_ITE's error, 0.3981159 mm at
-# r_metatarsophalangeal_2, to 1e-12 m; with the file's quaternions as written, 5.7e-9 m
-# (both asserted by test_xite_gltf_difference_is_its_quaternion_conversion).
-# The turn cannot be written so that 2·acos(w) keeps it in float32 (glTF's rotations are
-# floats; w's spacing below 1 is 6e-8), so nothing in our output is to change. Recorded
-# as a strict expected failure: it fails the suite the day X_ITE passes.
-XITE_GLTF_KNOWN = {("walk_hanim-HAnimLOA1", ".gltf"), ("walk_hanim-HAnimLOA1", ".glb")}
+# A limit of X_ITE's glTF import to know about (no file of ours meets it today): its
+# Rotation4 built from a quaternion (x_ite 15, `Rotation4.get`) takes the angle as
+# 2·acos(w) and returns the identity when sin(angle/2) is 0, so a float32 quaternion of
+# a turn below about 4.9e-4 rad (w rounds to 1.0) is dropped, and turns a little above
+# lose accuracy (2·acos is ill-conditioned near 1). walk_hanim's retargeted pelvis once
+# turned 4.4e-4 rad at t = 0 and X_ITE put its legs 2.3e-4 H off, where the file read by
+# the glTF rules agreed with `vhc fk` to 1e-8 H (X_ITE's conversion reproduced its error
+# to 1e-12 m). Since the displacement map fits each DOF only where a constraint moves it,
+# that turn is gone and X_ITE agrees within AGREEMENT on every file, as asserted below.
 
 
-@pytest.mark.parametrize(
-    "key",
-    [pytest.param(k, marks=pytest.mark.xfail(strict=True, reason="X_ITE turns a float32 quaternion with w = 1.0 into no turn (angle 2·acos(w)): walk_hanim's pelvis turns 4.4e-4 rad at its start, so its legs are 2.3e-4 H off")) if k in XITE_GLTF_KNOWN else k for k in KEYS],
-    ids=KEY_IDS,
-)
+@pytest.mark.parametrize("key", KEYS, ids=KEY_IDS)
 def test_xite_plays_it_like_vhc_fk(key, xite_gltf, gltf_expected):
     """X_ITE loads every file without a warning; with no motion its joints are at the
     rest pose, with one they follow the first motion at every sample time."""
@@ -379,69 +366,6 @@ def test_xite_plays_it_like_vhc_fk(key, xite_gltf, gltf_expected):
     assert [f["time"] for f in result["frames"]] == times
     worst = max(np.linalg.norm(np.subtract(got["joints"][j], p)) for got, want in zip(result["frames"], frames) for j, p in want.items())
     assert worst <= AGREEMENT * expected["height"], f"max error {worst / expected['height']:.2e} H"
-
-
-def _first_key_pose(document, buffer, conversion) -> dict:
-    """{node name: world position} with every channel of the first animation at its
-    first key (the pose at t = 0 when every track starts at 0), each rotation turned into
-    a matrix by ``conversion(quaternion) -> 3 × 3``."""
-    nodes = document["nodes"]
-    trs = {i: [np.array(n.get("translation", [0.0, 0.0, 0.0])), np.array(n.get("rotation", [0.0, 0.0, 0.0, 1.0]))] for i, n in enumerate(nodes)}
-    animation = document["animations"][0]
-    for channel in animation["channels"]:
-        sampler = animation["samplers"][channel["sampler"]]
-        assert accessor(document, buffer, sampler["input"])[0, 0] == 0.0
-        first = accessor(document, buffer, sampler["output"])[0].astype(float)
-        trs[channel["target"]["node"]][0 if channel["target"]["path"] == "translation" else 1] = first
-    parent = {c: i for i, n in enumerate(nodes) for c in n.get("children", [])}
-    out = {}
-    for i, n in enumerate(nodes):
-        p, j = np.zeros(3), i
-        while True:  # p in the parent's frame, up to the root
-            t, q = trs[j]
-            p = t + conversion(q) @ p
-            if j not in parent:
-                break
-            j = parent[j]
-        out[n.get("name")] = p
-    return out
-
-
-def _matrix(q) -> np.ndarray:
-    x, y, z, w = np.asarray(q, dtype=float) / np.linalg.norm(q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-
-
-def _xite_matrix(q) -> np.ndarray:
-    """X_ITE 15's Rotation4(quaternion): angle = 2·acos(w) of the quaternion as stored,
-    axis = xyz / sin(angle / 2); the identity when that sine is 0."""
-    x, y, z, w = (float(v) for v in q)
-    angle = 2.0 * math.acos(max(-1.0, min(1.0, w)))
-    if math.sin(angle / 2) == 0.0:
-        return np.eye(3)
-    axis = np.array([x, y, z]) / np.linalg.norm([x, y, z])
-    return _matrix([*(axis * math.sin(angle / 2)), math.cos(angle / 2)])
-
-
-def test_xite_gltf_difference_is_its_quaternion_conversion(gltf_files, gltf_expected, xite_gltf):
-    """The cause recorded at XITE_GLTF_KNOWN, checked: at t = 0 the file's first keys
-    put every joint where `vhc fk` does (glTF's rules), and X_ITE puts every joint where
-    those keys put it once each quaternion is turned into an angle by 2·acos(w)."""
-    for key in sorted(XITE_GLTF_KNOWN):
-        document, buffer = read_gltf(gltf_files[key])
-        expected = gltf_expected[key[0]]
-        times, frames = next(iter(expected["motions"].values()))
-        assert times[0] == 0.0
-        by_spec = _first_key_pose(document, buffer, _matrix)
-        by_xite = _first_key_pose(document, buffer, _xite_matrix)
-        got = xite_gltf[key]["frames"][0]["joints"]
-        height = expected["height"]
-        spec_error = max(np.linalg.norm(by_spec[j] - p) for j, p in frames[0].items())
-        xite_error = max(np.linalg.norm(np.subtract(got[j], p)) for j, p in frames[0].items())
-        conversion_error = max(np.linalg.norm(np.subtract(got[j], by_xite[j])) for j in frames[0])
-        assert spec_error <= 1e-8 * height, key
-        assert xite_error > AGREEMENT * height, key  # the known difference is there...
-        assert conversion_error <= 1e-9, key  # ... and is X_ITE's conversion, to the nanometre
 
 
 # ---------------------------------------------------------------------------- Blender
