@@ -62,23 +62,36 @@ def key_lines(rng: random.Random, n: int) -> list[str]:
     return lines
 
 
-@pytest.mark.parametrize("seed", range(6))
-def test_generated_key_lines_parse_to_the_same_ast_with_spans(seed, monkeypatch):
-    rng = random.Random(seed)
-    lines = key_lines(rng, 300)
+def accepted(keys: list[str], head: str) -> list[str]:
+    """The generated keys that lark's own loop accepts inside ``head`` (a motion's
+    opening lines): the others are syntax errors, compared by another test."""
     ok = []
-    for line in lines:  # keep the lines that lark's loop accepts (the others are errors)
-        text = SKELETON + "motion m of S {\n  duration 1 s\n" + line + "}\n"
+    for key in keys:
         try:
-            slow_parse(text)
+            slow_parse(SKELETON + head + key + "}\n")
         except Exception:
             continue
-        ok.append(line)
-    assert len(ok) > 100  # most generated lines are valid
-    text = SKELETON + "motion m of S {\n  duration 1 s\n" + "".join(ok) + "}\n"
+        ok.append(key)
+    return ok
+
+
+def spy_on_key_reader(monkeypatch) -> list:
+    """What the key reader returns for each key it is offered (None: it left the key
+    to the token path), appended to the list returned, in order."""
     results = []
     name, read = parser._SHORTCUTS["KEY"]
     monkeypatch.setitem(parser._SHORTCUTS, "KEY", (name, lambda *args: results.append(read(*args)) or results[-1]))
+    return results
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_generated_key_lines_parse_to_the_same_ast_with_spans(seed, monkeypatch):
+    rng = random.Random(seed)
+    head = "motion m of S {\n  duration 1 s\n"
+    ok = accepted(key_lines(rng, 300), head)
+    assert len(ok) > 100  # most generated lines are valid
+    text = SKELETON + head + "".join(ok) + "}\n"
+    results = spy_on_key_reader(monkeypatch)
     assert fast_parse(text).to_json() == slow_parse(text).to_json()
     taken = sum(1 for result in results if result is not None)
     assert len(results) == len(ok) and 0 < taken < len(ok)  # both the key reader and the fallback were exercised
@@ -201,18 +214,9 @@ def test_keys_with_gaps_and_comments_between_any_tokens(seed, monkeypatch):
             parts.append(f"{rng.choice(['pelvis', 'knee'])}{gap()}.{gap()}{rng.choice(['rx', 'ry', 'tz'])}{gap()}={gap()}{sign}{rng.choice(['5', '0.5', '12'])}{unit}{gap()}{separator}")
         parts.append("}\n")
         keys.append("  " + "".join(parts))
-    ok = []
-    for key in keys:
-        text = SKELETON + "motion m of S {\n" + key + "}\n"
-        try:
-            slow_parse(text)
-        except Exception:
-            continue
-        ok.append(key)
+    ok = accepted(keys, "motion m of S {\n")
     assert len(ok) > 100
-    results = []
-    name, read = parser._SHORTCUTS["KEY"]
-    monkeypatch.setitem(parser._SHORTCUTS, "KEY", (name, lambda *args: results.append(read(*args)) or results[-1]))
+    results = spy_on_key_reader(monkeypatch)
     text = SKELETON + "motion m of S {\n" + "".join(ok) + "}\n"
     assert fast_parse(text).to_json() == slow_parse(text).to_json()
     assert len(results) == len(ok) and sum(r is not None for r in results) > 0.9 * len(ok)
