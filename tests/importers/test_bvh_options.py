@@ -173,3 +173,15 @@ def test_an_option_out_of_its_choices_is_a_compile_error_naming_it(options):
         name, value = next(iter(options.items()))
         assert problem.code == "VH614" and name in problem.message and repr(value) in problem.message
         assert problem.help and ("\"cm\"" in problem.help if name == "unit" else "lenient" in problem.help)
+
+
+def test_import_dash_o_dash_is_standard_output(tmp_path):
+    """`vhc import FILE -o -` prints the module, as `-o -` does for every command: no file
+    named `-` is written (one was, and was once committed by mistake)."""
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-m", "vhdsl", "import", str(CMU), "-o", "-"], capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.startswith("// Imported") and "\nskeleton " in run.stdout
+    assert list(tmp_path.iterdir()) == []

@@ -67,7 +67,7 @@ def run(args) -> int:
     print_diagnostics(diagnostics, sources, args.format)
     if text is None or status != EXIT_OK:
         return status if status != EXIT_OK else EXIT_ERRORS
-    if args.output is None:
+    if args.output is None or args.output == "-":  # `-o -` is standard output, as for every command
         sys.stdout.write(text)
         return EXIT_OK
     from vhdsl.files import write_atomic
