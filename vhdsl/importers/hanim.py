@@ -783,12 +783,7 @@ def render(plan: Plan, path: str) -> _Text:
         if "columns" in m:
             _render_dense(out, m, plan, path)
             continue
-        ms = m["element"].span(path)
-        out.add("", ms)
-        out.add(f"motion {m['name']} of {plan.skeleton} {{", ms)
-        out.add(f"    duration {_num(m['duration'])} s", ms)
-        out.add("    loop" if m["loop"] else "    once", ms)
-        out.add("    interpolate slerp", ms)
+        ms = _motion_head(out, m, plan, path, f"duration {_num(m['duration'])} s")
         for t, assignments in m["keys"].items():
             body = "; ".join(f"{j}.{d} = {_num(v)} {'m' if d[0] == 't' else 'rad'}" for j, d, v in assignments)
             out.add(f"    key {_num(t)} s {{ {body} }}", ms)
@@ -796,15 +791,23 @@ def render(plan: Plan, path: str) -> _Text:
     return out
 
 
-def _render_dense(out: _Text, m: dict, plan: Plan, path: str) -> None:
-    """An HAnimMotion as a dense motion: rate 1 / frameDuration, the browser's slerp
-    between frames, one column per channel."""
+def _motion_head(out: _Text, m: dict, plan: Plan, path: str, timing: str):
+    """The opening lines of an imported motion (a blank line, its header, ``timing`` —
+    its duration or rate —, loop or once, slerp), at the span of its element; returns
+    that span for the lines that follow."""
     ms = m["element"].span(path)
     out.add("", ms)
     out.add(f"motion {m['name']} of {plan.skeleton} {{", ms)
-    out.add(f"    rate 1 / {repr(m['frame_duration'])} s", ms)
+    out.add(f"    {timing}", ms)
     out.add("    loop" if m["loop"] else "    once", ms)
     out.add("    interpolate slerp", ms)
+    return ms
+
+
+def _render_dense(out: _Text, m: dict, plan: Plan, path: str) -> None:
+    """An HAnimMotion as a dense motion: rate 1 / frameDuration, the browser's slerp
+    between frames, one column per channel."""
+    ms = _motion_head(out, m, plan, path, f"rate 1 / {repr(m['frame_duration'])} s")
     out.add("    channels " + ", ".join(f"{j}.{d} {unit}" for j, d, unit, _ in m["columns"]), ms)
     out.add("    frames {|", ms)
     for row in zip(*(texts for _, _, _, texts in m["columns"])):

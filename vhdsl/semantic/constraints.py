@@ -18,6 +18,7 @@ from vhdsl.diagnostics.suggest import did_you_mean
 from vhdsl.semantic.repeated import given_twice
 from vhdsl.semantic import units
 from vhdsl.semantic.model import Constraint, Motion, Skeleton
+from vhdsl.semantic.skeleton import rotation_matrix
 from vhdsl.semantic.units import ANGLE, CYCLE, LENGTH, NONE, TIME, Scope
 from vhdsl.syntax import ast
 
@@ -196,16 +197,7 @@ class ConstraintBuilder:
         if norm < 1e-12:
             self.report(diagnostic("VH112", "the orientation's axis must not be the zero vector", node.axis.span, help="give an axis, e.g. `(0, 1, 0)`"))
             return None
-        x, y, z = axis / norm
-        c, s = np.cos(angle), np.sin(angle)
-        t = 1.0 - c
-        return np.array(
-            [
-                [t * x * x + c, t * x * y - s * z, t * x * z + s * y],
-                [t * x * y + s * z, t * y * y + c, t * y * z - s * x],
-                [t * x * z - s * y, t * y * z + s * x, t * z * z + c],
-            ]
-        )
+        return rotation_matrix(axis / norm, float(angle))
 
     def options(self, options) -> dict | None:
         """`weight` (once) and the `moving` options (they add up; `moving body` stands
