@@ -234,3 +234,194 @@ def test_an_inlined_list_grows_in_place():
     assert grown == ["a", "b", "c", "d", "e"]
     plain = _splice((True, False), inline=False)([Inline(["x"]), "y"])
     assert type(plain) is list and plain == ["x", "y"]
+
+
+# ---------------------------------------------------------------- the joint reader
+
+
+def spy_on_joint_reader(monkeypatch) -> list:
+    """What the joint reader returns for each joint it is offered (None: it left the
+    joint to the token path), appended to the list returned, in order."""
+    results = []
+    name, read = parser._SHORTCUTS["JOINT"]
+    monkeypatch.setitem(parser._SHORTCUTS, "JOINT", (name, lambda *args: results.append(read(*args)) or results[-1]))
+    return results
+
+
+def structural_joints(rng: random.Random, n: int, gaps=("", " ", "  ", "\n    ")) -> list[str]:
+    """Joints in the statements the joint reader takes, with random gaps (white space,
+    both comment forms, every line end) between every two tokens, numbers, units,
+    signs and names that are keywords elsewhere; and forms it must leave to the token
+    path (operators, parentheses, `+`, `dh`, two signs, a missing separator)."""
+    numbers = ["0", "1", "0.5", "12.25", ".5", "5.", "1e2", "2.5E-1", "007", "0.001"]
+    units = ["", "m", "cm", "mm", "deg", "rad", "H", "BM", "kg", "%", "in", "s"]
+    names = ["hip", "knee", "at", "end", "of", "root", "dof", "segment", "com", "m", "rx", "a", "site", "original", "_x9"]
+
+    def gap(required=False):
+        found = rng.choice(gaps)
+        return found or (" " if required else "")
+
+    def word(text):  # a word token: a gap that separates it from a word before and after
+        return f"{gap(True)}{text}{gap(True)}"
+
+    def value():
+        sign = rng.choice(["", "", "", f"-{gap()}", f"+{gap()}", f"-{gap()}-"])
+        if rng.random() < 0.15:
+            return sign + word(rng.choice(names))
+        if rng.random() < 0.05:
+            return rng.choice(["1 mm + 2 mm", "(1 m)", "2 * height", "1 m / 2"])
+        unit = rng.choice(units)
+        return f"{sign}{rng.choice(numbers)}{gap(True) if unit and rng.random() < 0.5 else ''}{word(unit) if unit else gap()}"
+
+    def vector():
+        unit = word(rng.choice(units[1:])) if rng.random() < 0.5 else gap()
+        return f"({gap()}{value()},{gap()}{value()},{gap()}{value()}){unit}"
+
+    def target():
+        return rng.choice([vector(), vector(), word("end"), f"{word('end')}of{word(rng.choice(names))}"])
+
+    def semi():
+        return rng.choice(["", "", f";{gap()}", ";;"]) if rng.random() < 0.97 else ""
+
+    def segment_item():
+        kind = rng.choice(["length", "mass", "com", "gyration", "direction", "site", "original"])
+        if kind == "gyration":
+            about = f"{word('about')}{rng.choice(['com', 'proximal', 'distal'])}" if rng.random() < 0.5 else ""
+            return f"{word(kind)}{value()}{about}{gap(True)}{semi()}"
+        if kind == "direction":
+            return f"{word(kind)}{vector()}{semi()}"
+        if kind == "site":
+            original = f"{word('original')}\"Tip {rng.randint(0, 9)}\\\"x\"" if rng.random() < 0.3 else ""
+            return f"{word(kind)}{rng.choice(names)}{word('at')}{target()}{original}{gap(True)}{semi()}"
+        if kind == "original":
+            return f"{word(kind)}\"the {rng.randint(0, 9)}\"{gap()}{semi()}"
+        return f"{word(kind)}{value()}{gap(True)}{semi()}"
+
+    def joint_item():
+        kind = rng.choice(["at", "at", "dof", "dof", "segment", "orient", "original", "dh"])
+        if kind == "at":
+            return f"{word('at')}{target()}{gap(True)}{semi()}"
+        if kind == "dof":
+            specs = []
+            for _ in range(rng.randint(1, 3)):
+                limits = f"[{gap()}{value()},{gap()}{value()}]" if rng.random() < 0.6 else ""
+                specs.append(f"{rng.choice(['rx', 'ry', 'rz', 'tx', 'ty', 'tz'])}{gap()}{limits}{gap()}")
+            separator = rng.choice([",", ",", ", ", " ,"]) if rng.random() < 0.97 else " "
+            return f"{word('dof')}{separator.join(specs)}{gap(True)}{semi()}"
+        if kind == "segment":
+            items = "".join(segment_item() for _ in range(rng.randint(0, 5)))
+            return f"{word('segment')}{rng.choice(names)}{gap()}{{{gap()}{items}}}{gap()}"
+        if kind == "orient":
+            return f"{word('orient')}{vector()}{value()}{gap(True)}{semi()}"
+        if kind == "original":
+            return f"{word('original')}\"J {rng.randint(0, 9)}\"{gap()}{semi()}"
+        return f"{word('dh')}a 1 m, alpha 90 deg{gap(True)}{semi()}"
+
+    joints = []
+    for i in range(n):
+        parent = word("root") if i == 0 or rng.random() < 0.2 else f"{word('of')}{rng.choice(names)}"
+        items = "".join(joint_item() for _ in range(rng.randint(0, 5)))
+        joints.append(f"  joint{word(rng.choice(names) + str(i) if rng.random() < 0.8 else rng.choice(names))}{parent}{gap()}{{{gap()}{items}}}\n")
+    return joints
+
+
+def accepted_joints(joints: list[str]) -> list[str]:
+    """The generated joints that lark's own loop accepts in a skeleton."""
+    ok = []
+    for joint in joints:
+        try:
+            slow_parse("skeleton S {\n" + joint + "}\n")
+        except Exception:
+            continue
+        ok.append(joint)
+    return ok
+
+
+STRUCTURAL_GAPS = ["", " ", "\t", "\n", "\r\n", "\r", " // c\n", "// x // y\n", "/* c */", "/***/", "/* a /* b **/", "/*\n*/", " /* * / */ "]
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_generated_joints_parse_to_the_same_ast_with_spans(seed, monkeypatch):
+    """The joint reader builds exactly what lark's loop builds, spans included, on
+    joints of every statement it reads, with gaps and comments between any tokens;
+    it reads most of them and leaves the forms it does not read to the token path."""
+    rng = random.Random(200 + seed)
+    gaps = STRUCTURAL_GAPS if seed % 2 else ("", " ", " ", "\n    ")
+    ok = accepted_joints(structural_joints(rng, 250, gaps))
+    assert len(ok) > 80
+    text = "skeleton S {\n" + "".join(ok) + "}\n"
+    results = spy_on_joint_reader(monkeypatch)
+    assert fast_parse(text).to_json() == slow_parse(text).to_json()
+    taken = sum(1 for result in results if result is not None)
+    assert len(results) == len(ok) and 0.4 * len(ok) < taken < len(ok)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_broken_joints_get_lark_s_diagnostic(seed):
+    """A joint the reader cannot finish, or finishes and lark's loop then rejects, is
+    parsed again by lark's loop: the diagnostic is exactly lark's. The broken joints are
+    generated joints with one token dropped, doubled or replaced."""
+    from lark.exceptions import UnexpectedInput
+
+    from vhdsl.syntax.errors import syntax_diagnostic
+
+    rng = random.Random(300 + seed)
+    compared = 0
+    for joint in structural_joints(rng, 120):
+        tokens = joint.split(" ")
+        at = rng.randrange(len(tokens))
+        tokens[at : at + 1] = rng.choice([[], [tokens[at]] * 2, ["}"], [";"], ["of"], ["1"], ["deg"], ["("]])
+        text = "skeleton S {\n" + " ".join(tokens) + "}\n"
+        try:
+            slow_parse(text)
+            continue  # still valid
+        except UnexpectedInput as error:
+            expected = [syntax_diagnostic(SourceFile("t.vh", text), error, parser.lark_parser())]
+        except parser._StopParse as error:
+            expected = [error.diagnostic]
+        module, problems = parser.parse_source(SourceFile("t.vh", text))
+        assert module is None and problems == expected, text
+        compared += 1
+    assert compared > 40
+
+
+def test_every_repository_file_made_ascii_parses_the_same(monkeypatch):
+    """The repository's .vh files (their comments hold non-ASCII text, which keeps the
+    readers off) with every non-ASCII character replaced: the readers take their joints
+    and keys and build what lark's loop builds."""
+    paths = sorted((ROOT / "examples").glob("*.vh")) + sorted((ROOT / "stdlib").glob("*.vh")) + sorted((ROOT / "tests").rglob("*.vh"))
+    joints = spy_on_joint_reader(monkeypatch)
+    compared = 0
+    for path in paths:
+        text = path.read_text(encoding="utf-8").encode("ascii", "replace").decode("ascii")
+        try:
+            expected = slow_parse(text, str(path)).to_json()
+        except Exception:
+            continue
+        assert fast_parse(text, str(path)).to_json() == expected, path
+        compared += 1
+    assert compared > 20
+    assert sum(r is not None for r in joints) > 0.8 * len(joints) > 50
+
+
+def test_a_big_parse_leaves_what_it_built_to_the_permanent_generation(monkeypatch):
+    """After a big file is parsed (parser.FREEZE_AT), gc.freeze() keeps the collector's
+    later passes off its AST; a small file and a failed parse leave the collector's
+    generations alone."""
+    import gc
+
+    monkeypatch.setattr(parser, "FREEZE_AT", 200)
+    was = gc.isenabled()
+    gc.enable()
+    gc.unfreeze()
+    try:
+        assert fast_parse("skeleton S { joint a root { } }\n") is not None and gc.get_freeze_count() == 0
+        module, problems = parser.parse_source(SourceFile("t.vh", SKELETON + "skeleton {"))
+        assert module is None and problems and gc.get_freeze_count() == 0
+        module = fast_parse(SKELETON * 2)
+        frozen = gc.get_freeze_count()
+        assert frozen > 0 and not any(o is module for o in gc.get_objects())
+        assert gc.isenabled()
+    finally:
+        gc.unfreeze()
+        (gc.enable if was else gc.disable)()

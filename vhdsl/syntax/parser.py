@@ -28,7 +28,9 @@ from vhdsl.syntax import ast
 from vhdsl.syntax.driver import FastParser
 from vhdsl.syntax.frames import read_frame_table
 from vhdsl.syntax.grammar import grammar_text
+from vhdsl.syntax.joints import read_joint
 from vhdsl.syntax.lexer import VhLexer
+from vhdsl.syntax.nodes import FIELDS, make, maker, new_span, unquote
 
 
 #: How deeply expressions may nest: operators and signs over operands, so `1 mm + 1 mm
@@ -103,50 +105,8 @@ def _option(options: list, cls: type):
     return None
 
 
-def _make(cls, **fields):
-    """Build a trusted node without validation: the parser's output is well-typed by
-    construction, and ``model_construct`` costs about four times as much per node.
-    Every field must be given (no defaults are filled in)."""
-    node = _new(cls)
-    _set(node, "__dict__", fields)
-    _set(node, "__pydantic_fields_set__", _FIELDS[cls])
-    _set(node, "__pydantic_extra__", None)
-    _set(node, "__pydantic_private__", None)
-    return node
-
-
-def _maker(cls):
-    """A function building a trusted ``cls`` node as :func:`_make` does, from the
-    fields in declaration order (positional or by name): for the hot paths, where the
-    ``**fields`` call of :func:`_make` is a fifth of a node's cost. Generated from
-    ``cls.model_fields``, so it cannot miss or misname a field."""
-    names = list(cls.model_fields)
-    fields = ", ".join(f"{name!r}: {name}" for name in names)
-    code = (
-        f"def make({', '.join(names)}):\n"
-        "    node = _new_(cls_)\n"
-        f"    _set_(node, '__dict__', {{{fields}}})\n"
-        "    _set_(node, '__pydantic_fields_set__', fields_set_)\n"
-        "    _set_(node, '__pydantic_extra__', None)\n"
-        "    _set_(node, '__pydantic_private__', None)\n"
-        "    return node\n"
-    )
-    namespace = {"_new_": _new, "_set_": _set, "cls_": cls, "fields_set_": _FIELDS[cls]}
-    exec(code, namespace)  # noqa: S102 - the code is built from the class's field names only
-    make = namespace["make"]
-    make.__name__ = make.__qualname__ = f"make_{cls.__name__}"
-    return make
-
-
-_set = object.__setattr__
-_new = object.__new__
-_new_span = tuple.__new__  # Span(path, start, end) without the namedtuple's Python-level __new__
-# One shared fields-set per class: every field is always given by the parser.
-_FIELDS = {
-    cls: set(cls.model_fields)
-    for cls in vars(ast).values()
-    if isinstance(cls, type) and issubclass(cls, ast.Node)
-}
+# Trusted nodes (no validation: the parser's output is well typed by construction).
+_make, _maker, _new_span, _FIELDS, _set = make, maker, new_span, FIELDS, object.__setattr__
 
 
 class _Builder:
@@ -530,20 +490,8 @@ for _name, _method in list(vars(_Builder).items()):
 
 
 def _unquote(token: Token) -> str:
-    """The text of a quoted path: `\\"` and `\\\\` are escapes, any other backslash is
-    kept as written (so Windows-style paths survive)."""
-    body = str(token)[1:-1]
-    if "\\" not in body:
-        return body
-    out, i = [], 0
-    while i < len(body):
-        if body[i] == "\\" and i + 1 < len(body) and body[i + 1] in '"\\':
-            out.append(body[i + 1])
-            i += 2
-        else:
-            out.append(body[i])
-            i += 1
-    return "".join(out)
+    """The text of a quoted path (see :func:`.nodes.unquote`)."""
+    return unquote(str(token))
 
 
 _lock = threading.Lock()
@@ -639,7 +587,12 @@ _new_assignment = _maker(ast.Assignment)
 _new_key_decl = _maker(ast.KeyDecl)
 
 
-_SHORTCUTS = {"KEY": ("key_decl", _read_key)}
+def _read_joint(text: str, position: int):
+    """A whole joint by :mod:`.joints`'s reader (None: token by token)."""
+    return read_joint(text, position, _builder.source.path)
+
+
+_SHORTCUTS = {"KEY": ("key_decl", _read_key), "JOINT": ("joint_decl", _read_joint)}
 
 _fast: FastParser | None = None
 
@@ -651,25 +604,45 @@ def _fast_parser() -> FastParser:
     return _fast
 
 
+#: A parse of a text this long (characters) or longer leaves what it built in the
+#: cyclic collector's permanent generation (see :func:`_collector_paused`).
+FREEZE_AT = 1_000_000
+
+
 @contextmanager
-def _collector_paused():
-    """Python's cyclic garbage collector off while a file is parsed.
+def _collector_paused(big: bool = False):
+    """Python's cyclic garbage collector off while a file is parsed; after a ``big``
+    file parsed without error (the caller sets the list yielded to ``[True]``),
+    everything alive moved to its permanent generation.
 
     A parse allocates a few container objects per node (the node, its field dict,
     lists) and keeps them all, and the collector's full passes are triggered by the
     number of new objects: on a big file they traverse every node built so far again
     and again (20,000 key blocks: about 8 full passes, three quarters of the parse).
     The AST holds no reference cycles, so nothing is lost by not looking for any
-    during the parse; the collector runs again as soon as it is over (each object is
-    then traversed a few times in all, as any object is). Process-wide, as ``gc`` is:
-    the parse lock keeps it to one parse at a time, and it is only re-enabled if it
-    was enabled before."""
+    during the parse. Process-wide, as ``gc`` is: the parse lock keeps it to one parse
+    at a time, and it is only re-enabled if it was enabled before.
+
+    When the collector resumes, its passes traverse the new AST again, and every full
+    pass of the later stages does too (a 5 MB skeleton file's AST is about two million
+    objects: 6 s of a later stage's 7 s were such passes). So after a big parse
+    (:data:`FREEZE_AT`) the collector's ``gc.freeze()`` moves every object alive into
+    its permanent generation, which its passes never visit. The AST is still freed by
+    reference counting when it is dropped (it has no cycles); what freezing costs is
+    that a reference cycle already garbage at that moment is never collected, so the
+    young generations are collected just before the parse (a few thousand objects at
+    most)."""
     enabled = gc.isenabled()
+    if big and enabled:
+        gc.collect(1)
+    parsed = [False]
     gc.disable()
     try:
-        yield
+        yield parsed
     finally:
         if enabled:
+            if big and parsed[0]:
+                gc.freeze()
             gc.enable()
 
 
@@ -678,7 +651,7 @@ def parse_source(source: SourceFile) -> tuple[ast.Module | None, list[Diagnostic
     from vhdsl.syntax.errors import syntax_diagnostic
 
     parser = lark_parser()
-    with _lock, _collector_paused():
+    with _lock, _collector_paused(len(source.text) >= FREEZE_AT) as parsed:
         _builder.source = source
         _builder.to_byte = None if source.is_ascii else source.char_to_byte
         _builder.depths = {}
@@ -686,11 +659,15 @@ def parse_source(source: SourceFile) -> tuple[ast.Module | None, list[Diagnostic
             # The fast loop first; anything it cannot finish is parsed again by lark's
             # own loop below, which words the diagnostic (see .driver).
             shortcuts = _SHORTCUTS if _builder.to_byte is None else None
-            return _fast_parser().parse(source.text, shortcuts), []
+            module = _fast_parser().parse(source.text, shortcuts)
+            parsed[0] = True
+            return module, []
         except Exception:
             _builder.depths = {}
         try:
-            return parser.parse(source.text), []
+            module = parser.parse(source.text)
+            parsed[0] = True
+            return module, []
         except UnexpectedInput as error:
             return None, [syntax_diagnostic(source, error, parser)]
         except _StopParse as error:
