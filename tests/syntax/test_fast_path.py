@@ -404,24 +404,28 @@ def test_every_repository_file_made_ascii_parses_the_same(monkeypatch):
     assert sum(r is not None for r in joints) > 0.8 * len(joints) > 50
 
 
-def test_a_big_parse_leaves_what_it_built_to_the_permanent_generation(monkeypatch):
-    """After a big file is parsed (parser.FREEZE_AT), gc.freeze() keeps the collector's
-    later passes off its AST; a small file and a failed parse leave the collector's
-    generations alone."""
+def test_a_big_parse_moves_what_it_built_to_the_oldest_generation(monkeypatch):
+    """After a parse of parser.PROMOTE_AT characters or more with the collector on, the
+    AST is in the collector's oldest generation (moved there without a traversal), the
+    young generations hold nothing of it, and nothing stays frozen; with the collector
+    off (as a command's stages pause it) the generations are left alone."""
     import gc
 
-    monkeypatch.setattr(parser, "FREEZE_AT", 200)
+    monkeypatch.setattr(parser, "PROMOTE_AT", 200)
     was = gc.isenabled()
     gc.enable()
-    gc.unfreeze()
     try:
-        assert fast_parse("skeleton S { joint a root { } }\n") is not None and gc.get_freeze_count() == 0
-        module, problems = parser.parse_source(SourceFile("t.vh", SKELETON + "skeleton {"))
-        assert module is None and problems and gc.get_freeze_count() == 0
-        module = fast_parse(SKELETON * 2)
-        frozen = gc.get_freeze_count()
-        assert frozen > 0 and not any(o is module for o in gc.get_objects())
-        assert gc.isenabled()
+        def generation(node):
+            return next((g for g in range(3) if any(o is node for o in gc.get_objects(generation=g))), None)
+
+        gc.disable()
+        paused = fast_parse(SKELETON * 2)
+        assert generation(paused) == 0
+        gc.enable()
+        module, problems = parser.parse_source(SourceFile("t.vh", SKELETON * 2 + "skeleton {"))
+        assert module is None and problems
+        big = fast_parse(SKELETON * 2)
+        assert generation(big) == generation(big.items[0].items[0].name) == 2
+        assert gc.get_freeze_count() == 0 and gc.isenabled()
     finally:
-        gc.unfreeze()
         (gc.enable if was else gc.disable)()

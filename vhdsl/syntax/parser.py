@@ -604,36 +604,37 @@ def _fast_parser() -> FastParser:
     return _fast
 
 
-#: A parse of a text this long (characters) or longer leaves what it built in the
-#: cyclic collector's permanent generation (see :func:`_collector_paused`).
-FREEZE_AT = 1_000_000
+#: From a text this long on (characters), a parse run with the collector on moves the
+#: AST it built straight into the collector's oldest generation (:func:`_collector_paused`).
+PROMOTE_AT = 64_000
 
 
 @contextmanager
-def _collector_paused(big: bool = False):
-    """Python's cyclic garbage collector off while a file is parsed; after a ``big``
-    file parsed without error (the caller sets the list yielded to ``[True]``),
-    everything alive moved to its permanent generation.
+def _collector_paused(promote: bool = False):
+    """Python's cyclic garbage collector off while a file is parsed; with ``promote``
+    (a text of :data:`PROMOTE_AT` or more), once it parsed without error (the caller
+    sets the list yielded to ``[True]``), what it built goes to the oldest generation.
 
     A parse allocates a few container objects per node (the node, its field dict,
-    lists) and keeps them all, and the collector's full passes are triggered by the
-    number of new objects: on a big file they traverse every node built so far again
-    and again (20,000 key blocks: about 8 full passes, three quarters of the parse).
-    The AST holds no reference cycles, so nothing is lost by not looking for any
-    during the parse. Process-wide, as ``gc`` is: the parse lock keeps it to one parse
-    at a time, and it is only re-enabled if it was enabled before.
+    lists) and keeps them all, and the collector's passes are triggered by the number
+    of new objects: on a big file its full passes traverse every node built so far
+    again and again (20,000 key blocks: about 8 full passes, three quarters of the
+    parse). The AST holds no reference cycles, and a parse leaves no cyclic garbage, so
+    nothing is lost by not looking for any during the parse. Process-wide, as ``gc``
+    is: the parse lock keeps it to one parse at a time, and it is only re-enabled if it
+    was enabled before (the stages of a command pause it themselves around a whole
+    stage, :mod:`vhdsl.bulk`, and then nothing here changes it).
 
-    When the collector resumes, its passes traverse the new AST again, and every full
-    pass of the later stages does too (a 5 MB skeleton file's AST is about two million
-    objects: 6 s of a later stage's 7 s were such passes). So after a big parse
-    (:data:`FREEZE_AT`) the collector's ``gc.freeze()`` moves every object alive into
-    its permanent generation, which its passes never visit. The AST is still freed by
-    reference counting when it is dropped (it has no cycles); what freezing costs is
-    that a reference cycle already garbage at that moment is never collected, so the
-    young generations are collected just before the parse (a few thousand objects at
-    most)."""
+    When the collector resumes, its first young pass would traverse every new object
+    (a quarter of a 0.3 MB skeleton's parse) and promote them, to be traversed again by
+    the next pass. With ``promote``, the young generations are collected before the
+    parse (a few thousand objects at most), and after it ``gc.freeze()`` then
+    ``gc.unfreeze()`` moves what the parse built straight into the oldest generation,
+    without a traversal; full passes visit it there as they visit any old object.
+    Only when nothing else has frozen objects (``unfreeze`` would release them)."""
     enabled = gc.isenabled()
-    if big and enabled:
+    promote = promote and enabled and gc.get_freeze_count() == 0
+    if promote:
         gc.collect(1)
     parsed = [False]
     gc.disable()
@@ -641,8 +642,9 @@ def _collector_paused(big: bool = False):
         yield parsed
     finally:
         if enabled:
-            if big and parsed[0]:
+            if promote and parsed[0]:
                 gc.freeze()
+                gc.unfreeze()
             gc.enable()
 
 
@@ -651,7 +653,7 @@ def parse_source(source: SourceFile) -> tuple[ast.Module | None, list[Diagnostic
     from vhdsl.syntax.errors import syntax_diagnostic
 
     parser = lark_parser()
-    with _lock, _collector_paused(len(source.text) >= FREEZE_AT) as parsed:
+    with _lock, _collector_paused(len(source.text) >= PROMOTE_AT) as parsed:
         _builder.source = source
         _builder.to_byte = None if source.is_ascii else source.char_to_byte
         _builder.depths = {}
