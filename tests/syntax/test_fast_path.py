@@ -111,11 +111,20 @@ def test_every_example_and_stdlib_file_parses_the_same():
     assert compared > 20
 
 
-def test_non_ascii_text_takes_the_token_path_with_byte_spans():
-    text = SKELETON + "// é\nmotion m of S {\n  duration 1 s\n  key 0.5 s { knee.rx = -5 deg }\n}\n"
-    assert fast_parse(text).to_json() == slow_parse(text).to_json()
-
-
+def test_non_ascii_text_takes_the_fast_path_with_byte_spans(monkeypatch):
+    """A file that is not ASCII (in its comments and strings) is read by the fast loop
+    and the readers as its bytes: byte spans, and strings decoded as written."""
+    joints, keys = spy_on_joint_reader(monkeypatch), spy_on_key_reader(monkeypatch)
+    text = (
+        'use "./épaule — ü.vh"\n// é\nskeleton S {\n  joint pelvis root { dof tx, rx, ry, rz /* ∑ 😀 */ original "Bassin é" }\n'
+        '  joint knee of pelvis { dof rx, ry, rz; segment s { site tip at end original "Pointe — ü" } }\n'
+        '  joint odd of knee { at (1 mm + 1 mm, 0, 0) original "Œil" }\n}\n'
+        "motion m of S {\n  duration 1 s // ∞\n  key 0.5 s { knee.rx = -5 deg /* ö */ }\n}\n"
+    )
+    fast = fast_parse(text)
+    assert fast.to_json() == slow_parse(text).to_json()
+    assert fast.items[0].target.value == "./épaule — ü.vh"
+    assert [r is not None for r in joints] == [True, True, False] and all(keys)
 @pytest.mark.parametrize(
     "line",
     [
@@ -337,7 +346,7 @@ def accepted_joints(joints: list[str]) -> list[str]:
     return ok
 
 
-STRUCTURAL_GAPS = ["", " ", "\t", "\n", "\r\n", "\r", " // c\n", "// x // y\n", "/* c */", "/***/", "/* a /* b **/", "/*\n*/", " /* * / */ "]
+STRUCTURAL_GAPS = ["", " ", "\t", "\n", "\r\n", "\r", " // c\n", "// x // y\n", "/* c */", "/***/", "/* a /* b **/", "/*\n*/", " /* * / */ ", " // é — ∑\n", "/* 😀 */"]
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -385,15 +394,14 @@ def test_broken_joints_get_lark_s_diagnostic(seed):
     assert compared > 40
 
 
-def test_every_repository_file_made_ascii_parses_the_same(monkeypatch):
-    """The repository's .vh files (their comments hold non-ASCII text, which keeps the
-    readers off) with every non-ASCII character replaced: the readers take their joints
-    and keys and build what lark's loop builds."""
+def test_the_readers_take_the_repository_s_files(monkeypatch):
+    """Every example, stdlib and test .vh file (comments with non-ASCII text included):
+    the joint reader takes most of their joints, and the AST is lark's."""
     paths = sorted((ROOT / "examples").glob("*.vh")) + sorted((ROOT / "stdlib").glob("*.vh")) + sorted((ROOT / "tests").rglob("*.vh"))
     joints = spy_on_joint_reader(monkeypatch)
     compared = 0
     for path in paths:
-        text = path.read_text(encoding="utf-8").encode("ascii", "replace").decode("ascii")
+        text = path.read_text(encoding="utf-8")
         try:
             expected = slow_parse(text, str(path)).to_json()
         except Exception:

@@ -13,8 +13,8 @@ and on generated joints with random gaps, comments, numbers and units).
 Each value is a plain expression: a number with an optional unit, or a name, with at
 most one leading ``-``. Anything else — an operator, parentheses, a ``+`` sign, ``dh``,
 a statement out of place, a syntax error — makes :func:`read_joint` return None and the
-joint is parsed token by token (which words any diagnostic). Only for ASCII text, where
-character and byte offsets agree.
+joint is parsed token by token (which words any diagnostic). Offsets are byte offsets:
+a file that is not ASCII reaches the fast loop as its bytes read as Latin-1.
 
 **Why it reads what the lexer reads.** The lexer types a word by what the parser's
 state accepts; the patterns here accept a word only where that typing agrees: a name
@@ -33,7 +33,7 @@ import sys
 
 from vhdsl.source import Span
 from vhdsl.syntax import ast
-from vhdsl.syntax.nodes import maker, new_span, unquote
+from vhdsl.syntax.nodes import maker, new_span, recode, unquote
 
 _W = r"(?![A-Za-z0-9_])"
 _GAP = r"(?:[ \t\r\n\f\ufeff]|//[^\r\n]*(?![^\r\n])|/\*[^*]*\*+(?:[^/*][^*]*\*+)*/)*"
@@ -207,7 +207,7 @@ def _read_segment(text: str, position: int, path: str):
             o0 = regs[g[9]][0]
             if o0 >= 0:
                 t0, end = regs[g[10]]
-                original = _new_original(new_span(Span, (path, o0, end)), unquote(text[t0:end]))
+                original = _new_original(new_span(Span, (path, o0, end)), _string(text[t0:end]))
             else:
                 original = None
             n0, n1 = regs[g[0]]
@@ -252,7 +252,14 @@ def _original(text: str, position: int, found: re.Match, path: str):
     """original_decl's value: the OriginalDecl of original_name (its span without the
     `;`, as the rule passes it on)."""
     t0, t1 = found.span("string")
-    return _new_original(new_span(Span, (path, position, t1)), unquote(text[t0:t1]))
+    return _new_original(new_span(Span, (path, position, t1)), _string(text[t0:t1]))
+
+
+def _string(token: str) -> str:
+    """A STRING token's text; a file that is not ASCII is read as Latin-1 (see
+    parser.parse_source), so a string that is not ASCII is decoded back."""
+    value = unquote(token)
+    return value if value.isascii() else recode(value)
 
 
 def read_joint(text: str, position: int, path: str):

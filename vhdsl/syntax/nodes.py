@@ -76,3 +76,9 @@ def unquote(text: str) -> str:
             out.append(body[i])
             i += 1
     return "".join(out)
+
+
+def recode(text: str) -> str:
+    """``text`` read from UTF-8 bytes taken for Latin-1 (the fast loop's view of a file
+    that is not ASCII), as the characters the bytes encode."""
+    return text.encode("latin-1").decode("utf-8")

@@ -30,7 +30,7 @@ from vhdsl.syntax.frames import read_frame_table
 from vhdsl.syntax.grammar import grammar_text
 from vhdsl.syntax.joints import read_joint
 from vhdsl.syntax.lexer import VhLexer
-from vhdsl.syntax.nodes import FIELDS, make, maker, new_span, unquote
+from vhdsl.syntax.nodes import FIELDS, make, maker, new_span, recode, unquote
 
 
 #: How deeply expressions may nest: operators and signs over operands, so `1 mm + 1 mm
@@ -113,11 +113,19 @@ class _Builder:
     """One method per grammar rule; ``self.source`` is the file being parsed."""
 
     source: SourceFile
-    to_byte = None  # None for ASCII sources, where characters and bytes coincide
+    to_byte = None  # None where token offsets are byte offsets already (see parse_source)
+    latin1 = False  # the text is the file's UTF-8 bytes read as Latin-1 (see parse_source)
 
     # -- helpers
     def _tok(self, token: Token) -> Span:
-        return self.source.span(token.start_pos, token.end_pos)
+        if self.to_byte is None:
+            return _new_span(Span, (self.source.path, token.start_pos, token.end_pos))
+        return Span(self.source.path, self.to_byte(token.start_pos), self.to_byte(token.end_pos))
+
+    def _string(self, token: Token) -> str:
+        """The text of a quoted STRING token, as the file's characters."""
+        value = _unquote(token)
+        return value if not self.latin1 or value.isascii() else recode(value)
 
     def _ident(self, token: Token) -> ast.Ident:
         return _make(ast.Ident, span=self._tok(token), value=str(token))
@@ -129,7 +137,7 @@ class _Builder:
     def use_decl(self, meta, children):
         (target,) = children
         kind = "path" if target.type == "STRING" else "module"
-        value = _unquote(target) if kind == "path" else str(target)
+        value = self._string(target) if kind == "path" else str(target)
         return _make(ast.UseDecl, span=meta, target=_make(ast.Ident, span=self._tok(target), value=value), kind=kind)
 
     def module_name(self, meta, names):
@@ -229,7 +237,7 @@ class _Builder:
         return children[0]
 
     def original_name(self, meta, children):
-        return _make(ast.OriginalDecl, span=meta, name=_unquote(children[0]))
+        return _make(ast.OriginalDecl, span=meta, name=self._string(children[0]))
 
     def mirror_decl(self, meta, children):
         return _make(ast.MirrorDecl, span=meta, joint=self._ident(children[0]))
@@ -523,8 +531,8 @@ def lark_parser() -> Lark:
 # exactly the nodes and spans the rules key_decl, assignment, dof_ref, quantity and neg
 # build (tests/syntax/test_fast_path.py compares the two on generated keys). Anything
 # else (an expression, a sign other than one `-`, a missing separator) does not match,
-# and the key is parsed token by token. Only for ASCII text, where character and byte
-# offsets agree.
+# and the key is parsed token by token. Offsets are byte offsets (a file that is not
+# ASCII reaches the fast loop as its bytes read as Latin-1: see parse_source).
 #
 # The gap between two tokens is the lexer's (white space, `//` and `/* */` comments),
 # written so that a failing match cannot backtrack through it in more than one way: a
@@ -655,17 +663,26 @@ def parse_source(source: SourceFile) -> tuple[ast.Module | None, list[Diagnostic
     parser = lark_parser()
     with _lock, _collector_paused(len(source.text) >= PROMOTE_AT) as parsed:
         _builder.source = source
-        _builder.to_byte = None if source.is_ascii else source.char_to_byte
+        _builder.to_byte = None
         _builder.depths = {}
         try:
             # The fast loop first; anything it cannot finish is parsed again by lark's
-            # own loop below, which words the diagnostic (see .driver).
-            shortcuts = _SHORTCUTS if _builder.to_byte is None else None
-            module = _fast_parser().parse(source.text, shortcuts)
+            # own loop below, which words the diagnostic (see .driver). It reads a
+            # file that is not ASCII as its UTF-8 bytes taken for Latin-1 characters, one
+            # per byte, so that its offsets are byte offsets with no conversion: outside
+            # comments and strings the language is ASCII (anything else is a syntax
+            # error, which lark's loop then words on the real text), and a string's
+            # text is decoded back (Builder._string, joints).
+            _builder.latin1 = not source.is_ascii
+            text = source.data.decode("latin-1") if _builder.latin1 else source.text
+            module = _fast_parser().parse(text, _SHORTCUTS)
             parsed[0] = True
             return module, []
         except Exception:
             _builder.depths = {}
+        finally:
+            _builder.latin1 = False
+        _builder.to_byte = None if source.is_ascii else source.char_to_byte
         try:
             module = parser.parse(source.text)
             parsed[0] = True
