@@ -1,16 +1,26 @@
 """Start-up cost of a command: ``vhc check examples/walk.vh`` and ``vhc --version``
 beside ``python -c pass`` (the interpreter's own start), in the same run.
 
-Run: ``python benchmarks/startup.py [RUNS]`` (default 20). Each command runs as a
-fresh process RUNS times, interleaved; wall time (around the process) and CPU time
-(user + system of the child, from ``resource``) are printed as medians with the load
-average, and each command's cost beyond ``python -c pass``. On a shared machine the
-CPU times and the difference to ``python -c pass`` are what to compare; issue 15's goal
-is ``vhc check examples/walk.vh`` ≤ 200 ms wall on an idle machine.
+Run: ``python benchmarks/startup.py [RUNS]`` (default 20) with the Python of the
+install to measure: ``--installed`` first makes a throwaway venv with a normal
+(not editable) ``pip install`` of this checkout and measures that, as a user's or
+CI's install runs (an editable install's finder alone costs every start, the anchor's
+too, about 13 ms on an idle machine). Each command runs as a fresh process RUNS
+times, interleaved; wall time (around the process) and CPU time (user + system of the
+child, from ``resource``) are printed as medians with the load average, and each
+command's cost beyond ``python -c pass``. On a shared machine the CPU times and the
+ratio to ``python -c pass`` are what to compare; issue 15's goal is ``vhc check
+examples/walk.vh`` ≤ 200 ms wall on an idle machine (≈ 6.7× an anchor of 30 ms).
 
-``check`` runs twice: with the parse cache warm (its usual state: the second check of
-a file and every check of the stdlib's modules; a cache folder of its own, filled by
-the warm-up) and with ``VHC_NO_CACHE=1`` (every file parsed, lark imported).
+``check`` runs three ways, each with a cache folder of the benchmark's own, filled
+by the warm-up: a repeated check, answered by the check results cache (its usual
+state: the editor's save hook, pre-commit and CI re-check files that did not change);
+with that cache off (``VHC_NO_CACHE=check``: the file is checked, its parse and the
+stdlib's from the parse cache — the first check after an edit of another module);
+and with both off (``VHC_NO_CACHE=1``: every file parsed, lark imported). The
+package's bytecode is compiled first, as ``pip install`` does (with
+``PYTHONDONTWRITEBYTECODE`` set, a checkout's changed modules would otherwise be
+compiled again by every run).
 
 Also printed: which heavy packages each command imported (``-X importtime``), so that
 a command that starts importing something it does not need shows up here.
@@ -32,12 +42,24 @@ HEAVY = ("numpy", "pydantic", "lark", "jinja2", "vhdsl.backends", "vhdsl.rules",
 GOAL_MS = 200.0
 WALK = str(ROOT / "examples" / "walk.vh")
 
-COMMANDS = [
-    ("python -c pass", [sys.executable, "-c", "pass"], {}),
-    ("vhc --version", [sys.executable, "-m", "vhdsl", "--version"], {}),
-    ("vhc check walk.vh (cache warm)", [sys.executable, "-m", "vhdsl", "check", "-q", WALK], {}),
-    ("vhc check walk.vh (no cache)", [sys.executable, "-m", "vhdsl", "check", "-q", WALK], {"VHC_NO_CACHE": "1"}),
-]
+
+def commands(python: str) -> list:
+    return [
+        ("python -c pass", [python, "-c", "pass"], {}),
+        ("vhc --version", [python, "-m", "vhdsl", "--version"], {}),
+        ("vhc check walk.vh (repeated)", [python, "-m", "vhdsl", "check", "-q", WALK], {}),
+        ("vhc check walk.vh (parse cache)", [python, "-m", "vhdsl", "check", "-q", WALK], {"VHC_NO_CACHE": "check"}),
+        ("vhc check walk.vh (no cache)", [python, "-m", "vhdsl", "check", "-q", WALK], {"VHC_NO_CACHE": "1"}),
+    ]
+
+
+def installed_python(folder: str) -> str:
+    """A throwaway venv in ``folder`` with this checkout installed normally (pip
+    compiles its bytecode), and its Python."""
+    subprocess.run([sys.executable, "-m", "venv", folder], check=True)
+    python = str(Path(folder) / "bin" / "python")
+    subprocess.run([python, "-m", "pip", "install", "-q", str(ROOT)], check=True, env=dict(os.environ, PIP_DISABLE_PIP_VERSION_CHECK="1"))
+    return python
 
 
 def run(argv, env) -> tuple[float, float]:
@@ -56,31 +78,44 @@ def imported(argv, env) -> list[str]:
 
 
 def main() -> int:
-    runs = int(sys.argv[1]) if len(sys.argv) > 1 else 20
-    with tempfile.TemporaryDirectory() as cache:
-        base_env = dict(os.environ, PYTHONPATH=str(ROOT), VHC_CACHE_DIR=cache)
+    args = [a for a in sys.argv[1:] if a != "--installed"]
+    runs = int(args[0]) if args else 20
+    with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as venv:
+        base_env = dict(os.environ, VHC_CACHE_DIR=cache)
         base_env.pop("VHC_NO_CACHE", None)
-        envs = {label: dict(base_env, **extra) for label, _, extra in COMMANDS}
-        for label, argv, _ in COMMANDS:  # warm the file cache, lark's table cache and the parse cache
+        if "--installed" in sys.argv:
+            python, where = installed_python(venv), "a normal install (throwaway venv, pip install .)"
+        else:
+            python, where = sys.executable, f"this checkout (PYTHONPATH), {sys.executable}"
+            base_env["PYTHONPATH"] = str(ROOT)
+            subprocess.run([python, "-m", "compileall", "-q", str(ROOT / "vhdsl")], check=True, capture_output=True)
+        table = commands(python)
+        envs = {label: dict(base_env, **extra) for label, _, extra in table}
+        for label, argv, _ in table:  # warm the file cache, lark's table cache and the parse cache
             run(argv, envs[label])
-        walls = {label: [] for label, _, _ in COMMANDS}
-        cpus = {label: [] for label, _, _ in COMMANDS}
+        walls = {label: [] for label, _, _ in table}
+        cpus = {label: [] for label, _, _ in table}
         for _ in range(runs):
-            for label, argv, _ in COMMANDS:
+            for label, argv, _ in table:
                 wall, cpu = run(argv, envs[label])
                 walls[label].append(wall)
                 cpus[label].append(cpu)
-        heavy = {label: ", ".join(imported(argv, envs[label])) or "none" for label, argv, _ in COMMANDS}
+        heavy = {label: ", ".join(imported(argv, envs[label])) or "none" for label, argv, _ in table}
     load = " ".join(f"{x:.2f}" for x in os.getloadavg())
     print(f"goal: `vhc check examples/walk.vh` ≤ {GOAL_MS:.0f} ms wall on an idle machine; anchor: `python -c pass`, same run")
+    print(f"measured: {where}")
     print(f"load average {load}; {runs} runs each, interleaved; medians")
-    anchor = COMMANDS[0][0]
+    anchor = table[0][0]
     base_wall, base_cpu = statistics.median(walls[anchor]), statistics.median(cpus[anchor])
     print(f"{'command':32}{'wall':>10}{'CPU':>10}{'wall - anchor':>15}{'CPU - anchor':>14}{'CPU / anchor':>14}  imports")
-    for label, _, _ in COMMANDS:
+    for label, _, _ in table:
         wall, cpu = statistics.median(walls[label]), statistics.median(cpus[label])
         extra = ("", "", "") if label == anchor else (f"+{(wall - base_wall) * 1e3:.0f} ms", f"+{(cpu - base_cpu) * 1e3:.0f} ms", f"{cpu / base_cpu:.1f}x")
         print(f"{label:32}{wall * 1e3:7.1f} ms{cpu * 1e3:7.1f} ms{extra[0]:>15}{extra[1]:>14}{extra[2]:>14}  {heavy[label]}")
+    for label in ("vhc check walk.vh (repeated)", "vhc check walk.vh (parse cache)"):
+        wall, cpu = statistics.median(walls[label]), statistics.median(cpus[label])
+        verdict = "met" if wall * 1e3 <= GOAL_MS else "not met"
+        print(f"goal, {label}: {wall * 1e3:.0f} ms wall ({verdict} in this run; load decides: wall counts only on an idle machine), CPU {cpu / base_cpu:.1f}x the anchor")
     return 0
 
 

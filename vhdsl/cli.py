@@ -56,10 +56,12 @@ def exit_for(diagnostics) -> int:
 def parse_params(items: list[str] | None) -> dict:
     """``--param height=1.8m`` -> {"height": Value(1.8, LENGTH)}: SI with its kind, so
     the skeleton can refuse a value of the wrong kind (``height=80kg``)."""
+    params: dict = {}
+    if not items:
+        return params  # without importing the units (and with them the AST's classes)
     from vhdsl.semantic.units import parse_quantity
 
-    params: dict = {}
-    for item in items or []:
+    for item in items:
         name, sep, value = item.partition("=")
         if not sep or not name.strip():
             raise UsageError(f"--param takes NAME=VALUE, e.g. height=1.8m, not `{item}`")
@@ -172,11 +174,13 @@ def find_files(paths: list[str]):
         raise UsageError(str(error)) from None
 
 
-def analyze_path(path: str, params, stdin: tuple[str, str] | None = None, import_options=None):
+def analyze_path(path: str, params, stdin: tuple[str, str] | None = None, import_options=None, probes=None):
     """Check one file: (Program | None, diagnostics, sources); a missing file is VH901.
     ``-`` is standard input, given as ``stdin`` = (name, text). ``import_options``
     (:class:`vhdsl.importers.ImportOptions`) apply to every foreign file read: the
-    file itself when it is a .bvh, and any used one."""
+    file itself when it is a .bvh, and any used one. ``probes``
+    (:class:`vhdsl.semantic.results.Probes`) records what a file's check asked of
+    the file system."""
     from vhdsl.diagnostics.codes import cannot_read
     from vhdsl.semantic import analyze_file
     from vhdsl.source import unreadable
@@ -189,7 +193,7 @@ def analyze_path(path: str, params, stdin: tuple[str, str] | None = None, import
     problem = unreadable(path)
     if problem is not None:
         return None, [cannot_read(path, problem)], {}
-    return _solved(*analyze_file(path, params, import_options))
+    return _solved(*analyze_file(path, params, import_options, probes))
 
 
 def _solved(program, diagnostics, sources):

@@ -119,12 +119,28 @@ def test_the_cache_stays_bounded(folder, monkeypatch, tmp_path):
 
 
 def test_a_warm_check_imports_neither_lark_nor_the_ir(folder):
-    env = dict(os.environ, PYTHONPATH=str(ROOT), VHC_CACHE_DIR=str(folder))
+    """With the parse cache warm (and the check results cache off, so that the file
+    is checked), `vhc check walk.vh` imports neither lark nor the parser nor the IR nor
+    jinja2, nor what walk.vh does not use: the constraints, composition and the
+    foreign-file importers."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT), VHC_CACHE_DIR=str(folder), VHC_NO_CACHE="check")
     walk = str(ROOT / "examples" / "walk.vh")
+    unneeded = (
+        "lark",
+        "vhdsl.ir",
+        "vhdsl.syntax.parser",
+        "jinja2",
+        "vhdsl.semantic.constraints",
+        "vhdsl.semantic.compose",
+        "vhdsl.importers.bvh",
+        "vhdsl.importers.hanim",
+        "vhdsl.rules",
+        "vhdsl.format",
+    )
     code = (
         "import sys\nfrom vhdsl.cli import main\n"
         f"status = main(['check', '-q', {walk!r}])\n"
-        "print(status, sorted(m for m in ('lark', 'vhdsl.ir', 'vhdsl.syntax.parser', 'jinja2') if m in sys.modules))\n"
+        f"print(status, sorted(m for m in {unneeded!r} if m in sys.modules))\n"
     )
     cold = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert cold.stdout.split("\n")[0] == "0 ['lark', 'vhdsl.syntax.parser']"

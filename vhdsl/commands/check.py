@@ -32,7 +32,7 @@ def run(args) -> int:
     all_diagnostics, all_sources = list(problems), {}
     options = import_options(args)
     for path in files:
-        _, diagnostics, sources = analyze_path(path, params, stdin, options)
+        diagnostics, sources = _check(path, params, stdin, options)
         all_diagnostics.extend(diagnostics)
         all_sources.update(sources)
         status = max(status, exit_for(diagnostics))
@@ -48,6 +48,24 @@ def run(args) -> int:
         elif not args.quiet:
             sys.stderr.write(f"vhc: {n} file(s) checked, no problems\n")
     return status
+
+
+def _check(path, params, stdin, options):
+    """(diagnostics, sources) of one file: from the check results cache when nothing
+    the file's check read has changed (:mod:`vhdsl.semantic.results`: no numpy, no
+    pydantic, no semantic stage imported), else checked and stored."""
+    from vhdsl.semantic import results
+
+    if path == STDIN:
+        _, diagnostics, sources = analyze_path(path, params, stdin, options)
+        return diagnostics, sources
+    hit = results.lookup(path, params, options)
+    if hit is not None:
+        return hit
+    probes = results.Probes()
+    _, diagnostics, sources = analyze_path(path, params, stdin, options, probes)
+    results.store(path, params, options, probes, diagnostics, sources)
+    return diagnostics, sources
 
 
 def _dedupe(diagnostics):

@@ -5,7 +5,14 @@ from __future__ import annotations
 import sys
 
 from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, STDIN, UsageError, check_fps, load_model, model_arguments, parse_params, print_diagnostics, read_stdin, stdin_argument
-from vhdsl.source import is_folder
+
+
+# vhdsl.source and vhdsl.files (dataclasses, tempfile) load when the command runs, not
+# for `vhc --help`, which imports every command's module to list it.
+def is_folder(path) -> bool:
+    from vhdsl.source import is_folder as folder
+
+    return folder(path)
 
 
 def register(sub) -> None:

@@ -18,8 +18,20 @@ import sys
 from pathlib import Path
 
 from vhdsl.cli import EXIT_ERRORS, EXIT_FAILURE, EXIT_OK, print_diagnostics, read_source
-from vhdsl.files import write_atomic
-from vhdsl.source import is_folder
+
+
+# vhdsl.source and vhdsl.files (dataclasses, tempfile) load when the command runs, not
+# for `vhc --help`, which imports every command's module to list it.
+def is_folder(path) -> bool:
+    from vhdsl.source import is_folder as folder
+
+    return folder(path)
+
+
+def write_atomic(path, data: bytes) -> None:
+    from vhdsl.files import write_atomic as write
+
+    write(path, data)
 
 
 def register(sub) -> None:

@@ -215,7 +215,7 @@ def _warm() -> None:
     """Import the heavy stages once per worker, before the first file arrives."""
     from vhdsl.rules.base import all_rules
     from vhdsl.syntax.parser import lark_parser
-    import vhdsl.semantic  # noqa: F401
+    import vhdsl.semantic.loader  # noqa: F401
 
     all_rules()
     lark_parser()

@@ -23,17 +23,13 @@ from vhdsl.diagnostics.suggest import did_you_mean
 from vhdsl.semantic.repeated import given_twice
 from vhdsl.semantic import units
 from vhdsl.semantic.model import Composition, Motion, Skeleton
-from vhdsl.semantic.constraints import CONSTRAINT_NODES, build_constraints
+from vhdsl.semantic.constraints import build_constraints
+from vhdsl.semantic.motion import CONSTRAINT_NODES, from_decl
 from vhdsl.semantic.units import CYCLE, FREQUENCY, LENGTH, NONE, TIME, Scope
 from vhdsl.source import SourceFile
 from vhdsl.syntax import ast
 
 UP = np.array([0.0, 1.0, 0.0])
-
-
-def from_decl(decl: ast.MotionDecl) -> ast.FromDecl | None:
-    """The motion's ``from`` statement, if it has one."""
-    return next((item for item in decl.items if isinstance(item, ast.FromDecl)), None)
 
 
 def references(node) -> list[ast.MotionRef]:

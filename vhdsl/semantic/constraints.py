@@ -20,9 +20,8 @@ from vhdsl.semantic import units
 from vhdsl.semantic.model import Constraint, Motion, Skeleton
 from vhdsl.semantic.skeleton import rotation_matrix
 from vhdsl.semantic.units import ANGLE, CYCLE, LENGTH, NONE, TIME, Scope
+from vhdsl.semantic.motion import CONSTRAINT_NODES  # noqa: F401 - named here too, where they are built
 from vhdsl.syntax import ast
-
-CONSTRAINT_NODES = (ast.PlantDecl, ast.PinDecl, ast.ReachDecl, ast.FloorDecl)
 
 
 class ConstraintBuilder:

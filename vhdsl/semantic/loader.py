@@ -18,8 +18,7 @@ from vhdsl.bulk import paused_gc
 from vhdsl.diagnostics import Diagnostic, Label, diagnostic
 from vhdsl.diagnostics.codes import cannot_read
 from vhdsl.semantic.model import Motion, Program, Skeleton
-from vhdsl.semantic.compose import build_composed, from_decl
-from vhdsl.semantic.motion import build_motion
+from vhdsl.semantic.motion import build_motion, from_decl
 from vhdsl.diagnostics.suggest import did_you_mean
 from vhdsl.importers import ImportOptions, import_source, is_foreign
 from vhdsl.semantic.skeleton import build_skeleton
@@ -86,8 +85,11 @@ class LoadedModule:
 class Loader:
     """Loads a module graph. ``diagnostics`` and ``sources`` collect across files."""
 
-    def __init__(self, params: dict[str, float] | None = None, import_options: ImportOptions | None = None):
+    def __init__(self, params: dict[str, float] | None = None, import_options: ImportOptions | None = None, probes=None):
         self.params = params or {}
+        #: A :class:`vhdsl.semantic.results.Probes` that records every question asked of
+        #: the file system (for the check results cache), or None.
+        self.probes = probes
         self.import_options = import_options or ImportOptions()
         self.diagnostics: list[Diagnostic] = []
         self.sources: dict[str, SourceFile] = {}
@@ -104,8 +106,12 @@ class Loader:
         try:
             data = path.read_bytes()
         except OSError as error:
+            if self.probes is not None:
+                self.probes.read(path, None)
             self.report(cannot_read(display, error, use_span))
             return None
+        if self.probes is not None:
+            self.probes.read(path, data)
         if is_foreign(path):  # its importer's bytes: a gzipped figure expanded
             from vhdsl.importers import decode
 
@@ -133,7 +139,7 @@ class Loader:
         return self._load_source(path.resolve(), source)
 
     def load(self, path: Path, display: str | None = None, use_span: Span | None = None) -> LoadedModule | None:
-        resolved = path.resolve()
+        resolved = self._resolve(path)
         if self.main_folder is None:
             self.main_folder = resolved.parent
         if resolved in self.loaded:
@@ -243,6 +249,8 @@ class Loader:
                     if motion is not None:
                         loaded.motions[name] = motion
             if composed:
+                from vhdsl.semantic.compose import build_composed  # only a module with `from` motions needs it
+
                 order = [i.name.value for i in module.items if isinstance(i, ast.MotionDecl)]
                 seen = {**visible_motions, **loaded.motions}
                 fresh = build_composed([c for c in composed if c.name.value not in loaded.motions], scope, seen, source, self.report)
@@ -267,10 +275,29 @@ class Loader:
         without one, the folder of the file the command was given."""
         for folder in [file.parent, *file.parent.parents]:
             if folder not in self._roots:
-                self._roots[folder] = any((folder / marker).exists() for marker in PROJECT_MARKERS)
+                self._roots[folder] = any(self._exists(folder / marker) for marker in PROJECT_MARKERS)
             if self._roots[folder]:
                 return folder
         return self.main_folder or file.parent
+
+    # The file system's answers, recorded when there are probes (the results cache).
+    def _resolve(self, path: Path) -> Path:
+        resolved = path.resolve()
+        if self.probes is not None:
+            self.probes.resolve(path, resolved)
+        return resolved
+
+    def _is_file(self, path: Path) -> bool:
+        answer = _is_file(path)
+        if self.probes is not None:
+            self.probes.is_file(path, answer)
+        return answer
+
+    def _exists(self, path: Path) -> bool:
+        answer = path.exists()
+        if self.probes is not None:
+            self.probes.exists(path, answer)
+        return answer
 
     def use(self, decl: ast.UseDecl, importer: Path, source: SourceFile) -> LoadedModule | None:
         if decl.path is not None and not decl.path.endswith(".vh"):
@@ -286,10 +313,10 @@ class Loader:
             )
             return None
         if decl.path is not None:
-            target = (importer.parent / decl.path).resolve()
+            target = self._resolve(importer.parent / decl.path)
             if not Path(decl.path).is_absolute():
-                root = self.project_root(importer).resolve()
-                allowed = [root] + [p.resolve() for p in module_search_path()]
+                root = self._resolve(self.project_root(importer))
+                allowed = [root] + [self._resolve(p) for p in module_search_path()]
                 if not any(_inside(target, folder) for folder in allowed):
                     self.report(
                         diagnostic(
@@ -302,7 +329,7 @@ class Loader:
                     )
                     return None
             display = os.path.relpath(target) if not Path(decl.path).is_absolute() else decl.path
-            if not _is_file(target):
+            if not self._is_file(target):
                 self.report(
                     diagnostic(
                         "VH113",
@@ -316,8 +343,8 @@ class Loader:
             target = None
             for folder in module_search_path():
                 candidate = folder.joinpath(*decl.module.split(".")).with_suffix(".vh")
-                if _is_file(candidate):
-                    target = candidate.resolve()
+                if self._is_file(candidate):
+                    target = self._resolve(candidate)
                     break
             if target is None:
                 self.report(
@@ -383,10 +410,11 @@ def _inside(path: Path, folder: Path) -> bool:
         return False
 
 
-def analyze_file(path: str | Path, params: dict[str, float] | None = None, import_options: ImportOptions | None = None):
+def analyze_file(path: str | Path, params: dict[str, float] | None = None, import_options: ImportOptions | None = None, probes=None):
     """Load and check ``path`` (a .vh module, or a file an importer reads: .bvh).
-    Returns (Program or None, diagnostics, sources)."""
-    loader = Loader(params, import_options)
+    Returns (Program or None, diagnostics, sources). ``probes`` (a
+    :class:`vhdsl.semantic.results.Probes`) records what was asked of the file system."""
+    loader = Loader(params, import_options, probes)
     loaded = loader.load(Path(path), str(path))
     return _finish(loader, loaded, str(path))
 

@@ -15,7 +15,6 @@ import numpy as np
 
 from vhdsl.diagnostics import Label, diagnostic
 from vhdsl.semantic import units
-from vhdsl.semantic.constraints import CONSTRAINT_NODES, build_constraints
 from vhdsl.semantic.model import Key, Motion, Skeleton
 from vhdsl.diagnostics.suggest import did_you_mean
 from vhdsl.semantic.repeated import given_twice
@@ -27,6 +26,16 @@ from vhdsl.syntax import ast
 #: The slowest frame rate accepted (Hz): with MAX_MAGNITUDE[TIME] it bounds a table's
 #: duration.
 MIN_RATE = 1e-3
+
+
+#: The statements of a motion that are constraints (built by :mod:`.constraints`,
+#: which is imported only when a motion has one: `vhc check` of most files never needs it).
+CONSTRAINT_NODES = (ast.PlantDecl, ast.PinDecl, ast.ReachDecl, ast.FloorDecl)
+
+def from_decl(decl: ast.MotionDecl) -> ast.FromDecl | None:
+    """The motion's ``from`` statement, if it has one (a composed motion, built by
+    :mod:`.compose`, imported only when a module has one)."""
+    return next((item for item in decl.items if isinstance(item, ast.FromDecl)), None)
 
 
 def _fmt(value: float, kind: str) -> str:
@@ -81,6 +90,8 @@ class MotionBuilder:
         constraints = [item for item in self.decl.items if isinstance(item, CONSTRAINT_NODES)]
         motion, scope = self._build()
         if motion is not None and constraints:
+            from vhdsl.semantic.constraints import build_constraints  # only a constrained motion needs it
+
             motion.constraints = build_constraints(motion, constraints, scope, self.report)
         return motion
 

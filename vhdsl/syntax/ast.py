@@ -11,9 +11,9 @@ resolved. :mod:`vhdsl.semantic` turns it into a checked model in SI units.
 
 from __future__ import annotations
 
+import sys
 from typing import Any, Literal, Union
 
-import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from vhdsl.source import Span
@@ -51,9 +51,19 @@ class Node(BaseModel):
         return out
 
 
+def _ndarray():
+    """numpy's array type, or None while numpy is not imported: then no value can be
+    one, and the AST (``vhc fmt``, the parse cache) need not import numpy."""
+    np = sys.modules.get("numpy")
+    return np.ndarray if np is not None else None
+
+
 def _equal(a, b) -> bool:
-    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
-        return isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and a.shape == b.shape and bool(np.array_equal(a, b))
+    ndarray = _ndarray()
+    if ndarray is not None and (isinstance(a, ndarray) or isinstance(b, ndarray)):
+        import numpy as np
+
+        return isinstance(a, ndarray) and isinstance(b, ndarray) and a.shape == b.shape and bool(np.array_equal(a, b))
     if isinstance(a, list) and isinstance(b, list):
         return len(a) == len(b) and all(_equal(x, y) for x, y in zip(a, b))
     return a == b
@@ -64,7 +74,8 @@ def _jsonify(value, spans: bool):
         return value.to_json(spans)
     if isinstance(value, list):
         return [_jsonify(v, spans) for v in value]
-    if isinstance(value, np.ndarray):
+    ndarray = _ndarray()
+    if ndarray is not None and isinstance(value, ndarray):
         return value.tolist()
     return value
 

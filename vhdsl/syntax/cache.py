@@ -22,8 +22,9 @@ and worded by the parser.
 
 **Where.** ``$VHC_CACHE_DIR``, else ``$XDG_CACHE_HOME/vhdsl/parse``, else
 ``~/.cache/vhdsl/parse`` (``%LOCALAPPDATA%`` on Windows). ``VHC_NO_CACHE=1`` turns
-it off. At most :data:`MAX_ENTRIES` files are kept: a write that finds more removes
-the least recently used (a hit touches its file).
+it off (and the check results kept beside it, :mod:`vhdsl.semantic.results`;
+``VHC_NO_CACHE=check`` turns off only those). At most :data:`MAX_ENTRIES` files are
+kept: a write that finds more removes the least recently used (a hit touches its file).
 
 **Safe fallback.** Any error while reading (a missing, truncated or foreign file,
 a pickle from other classes) is a miss; any error while writing (a read-only home,
@@ -51,8 +52,9 @@ _fingerprint: bytes | None = None
 
 
 def cache_dir() -> Path | None:
-    """The folder of the cache, or None when it is turned off (``VHC_NO_CACHE``)."""
-    if os.environ.get("VHC_NO_CACHE", "") not in ("", "0"):
+    """The folder of the cache, or None when it is turned off (``VHC_NO_CACHE``; the
+    value ``check`` turns off only the check results cache, :mod:`vhdsl.semantic.results`)."""
+    if os.environ.get("VHC_NO_CACHE", "") not in ("", "0", "check"):
         return None
     explicit = os.environ.get("VHC_CACHE_DIR")
     if explicit:
