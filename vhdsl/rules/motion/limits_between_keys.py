@@ -21,7 +21,9 @@ class LimitsBetweenKeys(Rule):
     Samples every motion of the file — keyed, dense and derived — 32 times in every
     interval between its key (or frame) times and at least 240 times a second, and
     reports each DOF whose interpolated value leaves its `[lo, hi]`: how far, at what
-    time, and at the keys around it that cause it.
+    time, and at the keys around it that cause it. A constrained motion is inside its
+    limits at every time by construction (the solver clips to them), so it is not
+    sampled.
 
     ## Why
     The semantic check (VH404) sees the values written in the keys only. An
@@ -57,15 +59,18 @@ class LimitsBetweenKeys(Rule):
                 continue
             lowered = model.motion(motion.name)
             if hasattr(lowered, "displacement"):
-                key_times = np.asarray(lowered.tracks[0].times)
-            else:
-                key_times = lowered.key_times()
+                # Solved for its constraints: its values are clipped to the limits at any
+                # time (DisplacedMotionIR.values_at) and the solver's finishing steps stay
+                # on them (ir/ik.py's active set), so nothing can be found — while each
+                # sample costs an IK solve (most of `vhc lint` of a constrained file).
+                continue
+            key_times = lowered.key_times()
             edges = np.unique(np.concatenate([[0.0], key_times, [lowered.duration]]))
             edges = edges[(edges >= 0) & (edges <= lowered.duration)]
             # Step and linear interpolation (no slerp, no displacement) stay between the
             # values at their own key times, so those times are exact; a curve (bspline,
             # slerp) is sampled inside every interval and on a fine grid as well.
-            curved = hasattr(lowered, "displacement") or lowered.interpolation not in ("step", "linear") or bool(lowered.slerp_joints)
+            curved = lowered.interpolation not in ("step", "linear") or bool(lowered.slerp_joints)
             limits = lowered.skeleton.dof_limits
             worst = np.full(limits.shape[0], -np.inf)
             worst_t = np.zeros(limits.shape[0])
