@@ -2,9 +2,9 @@
 statement readers (:mod:`.parser`'s key reader, :mod:`.joints`).
 
 The parser's output is well typed by construction, so its nodes are built without
-pydantic validation: :func:`make` and the generated :func:`maker` constructors set a
-node's ``__dict__`` and pydantic's three slots directly (``model_construct`` costs about
-four times as much per node). A node built here is an ordinary node: equal to the
+pydantic validation: the generated :func:`maker` constructors (:func:`make` calls them
+by name) set a node's fields and pydantic's three slots directly (``model_construct``
+costs about four times as much per node). A node built here is an ordinary node: equal to the
 validating constructor's, with the same fields set, dumpable and copyable
 (tests/syntax/test_fast_path.py).
 """
@@ -29,36 +29,40 @@ FIELDS = {
 
 def make(cls, **fields):
     """Build a trusted ``cls`` node from every one of its fields, by name (no defaults
-    are filled in)."""
-    node = _new(cls)
-    _set(node, "__dict__", fields)
-    _set(node, "__pydantic_fields_set__", FIELDS[cls])
-    _set(node, "__pydantic_extra__", None)
-    _set(node, "__pydantic_private__", None)
-    return node
+    are filled in), through the class's generated constructor (:func:`maker`)."""
+    return MAKERS[cls](**fields)
 
 
 def maker(cls):
-    """A function building a trusted ``cls`` node as :func:`make` does, from the
-    fields in declaration order (positional or by name): for the hot paths, where the
-    ``**fields`` call of :func:`make` is a fifth of a node's cost. Generated from
-    ``cls.model_fields``, so it cannot miss or misname a field."""
+    """A function building a trusted ``cls`` node from the fields in declaration order
+    (positional or by name). Generated from ``cls.model_fields``, so it cannot miss or
+    misname a field.
+
+    It sets each field as an attribute, in declaration order, rather than giving the
+    node a ``__dict__`` of its own: so every node of a class shares one table of keys
+    (CPython's key-sharing instance dictionaries) and holds only its values — about
+    120 bytes a node instead of 264 (the AST of a big skeleton file is millions of
+    nodes), and no slower. A node built so is an ordinary node in every respect (its
+    ``__dict__`` is made when something asks for it)."""
     names = list(cls.model_fields)
-    fields = ", ".join(f"{name!r}: {name}" for name in names)
+    sets = "".join(f"    _set_(_node_, {name!r}, {name})\n" for name in names)
     code = (
         f"def make({', '.join(names)}):\n"
-        "    node = _new_(cls_)\n"
-        f"    _set_(node, '__dict__', {{{fields}}})\n"
-        "    _set_(node, '__pydantic_fields_set__', fields_set_)\n"
-        "    _set_(node, '__pydantic_extra__', None)\n"
-        "    _set_(node, '__pydantic_private__', None)\n"
-        "    return node\n"
+        "    _node_ = _new_(cls_)\n"
+        f"{sets}"
+        "    _set_(_node_, '__pydantic_fields_set__', fields_set_)\n"
+        "    _set_(_node_, '__pydantic_extra__', None)\n"
+        "    _set_(_node_, '__pydantic_private__', None)\n"
+        "    return _node_\n"
     )
     namespace = {"_new_": _new, "_set_": _set, "cls_": cls, "fields_set_": FIELDS[cls]}
     exec(code, namespace)  # noqa: S102 - the code is built from the class's field names only
     built = namespace["make"]
     built.__name__ = built.__qualname__ = f"make_{cls.__name__}"
     return built
+
+
+MAKERS = {cls: maker(cls) for cls in FIELDS}
 
 
 def unquote(text: str) -> str:
