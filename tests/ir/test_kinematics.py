@@ -279,3 +279,16 @@ def test_layout_c_is_c_contiguous_and_equal_to_the_default(humanoid, rng, frames
 def test_an_unknown_layout_is_refused(humanoid):
     with pytest.raises(ValueError, match="layout must be one of 'frames-last', 'C'"):
         humanoid.forward(layout="F")
+
+
+@pytest.mark.parametrize("name", ["tiny", "body17", "dh", "turned_root"])
+def test_the_constant_root_shortcut_equals_the_general_path(name, rng):
+    """Without q̇ the root's translations and first rotation skip the zero and unit
+    entries of its constant rotation; with q̇ they take the general path. Both compute
+    the same products in the same order, so the results are identical, bit for bit."""
+    skeleton = fixture_skeleton(name)
+    q = rng.uniform(-4, 4, (300, len(skeleton.dofs)))
+    short = skeleton.forward(q)
+    general = skeleton.forward(q, np.ones_like(q))
+    assert np.array_equal(short.positions, general.positions)
+    assert np.array_equal(short.rotations, general.rotations)

@@ -450,15 +450,15 @@ def test_table_sincos_agrees_with_numpy(rng):
     numpy on ordinary angles, exact at the table's nodes, and numpy's own values
     beyond the reduction's range, for inf and for NaN."""
     x = np.concatenate([
-        rng.uniform(-np.pi, np.pi, 200_000), rng.uniform(-5999, 5999, 100_000), rng.normal(0, 1e-3, 1000),
+        rng.uniform(-np.pi, np.pi, 200_000), rng.uniform(-2999, 2999, 100_000), rng.normal(0, 1e-3, 1000),
         [0.0, -0.0, np.pi, -np.pi, np.pi / 2, 2 * np.pi, 1e-300, 5e-324],
-        np.arange(-2048, 2048) * (2 * np.pi / 1024),  # the table's nodes and their neighbours
+        np.arange(-8192, 8192) * (2 * np.pi / 4096),  # the table's nodes and their neighbours
     ])
     s, c = rot.sincos(x)
     assert np.abs(s - np.sin(x)).max() <= 2.3e-16 and np.abs(c - np.cos(x)).max() <= 2.3e-16
     assert np.all(s[x == 0.0] == 0.0) and np.all(c[x == 0.0] == 1.0)
     assert np.array_equal(s[x == 1e-300], [1e-300])
-    far = np.array([6000.0, -1e6, 1e300])
+    far = np.array([3000.0, 6000.0, -1e6, 1e300])
     s, c = rot.sincos(far)
     assert np.array_equal(s, np.sin(far)) and np.array_equal(c, np.cos(far))
     with np.errstate(invalid="ignore"):

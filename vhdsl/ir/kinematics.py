@@ -5,7 +5,7 @@ per-joint steps once; :meth:`KinematicPlan.forward` then runs those steps over t
 frames in cache-sized chunks. There is no Python loop per frame: the loops are over
 chunks, joints and DOFs, and every operation inside acts on all frames of a chunk.
 
-How it stays fast (100,000 frames of the 37-DOF humanoid in about 0.12 s of CPU, ~4x a
+How it stays fast (100,000 frames of the 37-DOF humanoid in about 0.1 s of CPU, ~4x a
 MuJoCo per-frame loop; benchmarks/fk.py):
 
 * A rotation is held as per-frame column arrays, written in place in the output rows
@@ -14,6 +14,11 @@ MuJoCo per-frame loop; benchmarks/fk.py):
   (N, 3, 3) or (N, 4, 4) matmul.
 * A joint without a rest rotation reads its parent's rows until its first DOF writes
   its own, so nothing is copied first.
+* A root's rotation is a constant until its first rotation DOF: its translations and
+  that DOF are sums of constants times one row (:func:`_combine_rows`), and the zero
+  and unit entries cost no pass.
+* The numpy calls name their ``out=`` arrays: ``R[pair] *= c`` would index R again to
+  store the result, and at ~300 calls per chunk the Python side is a tenth of the time.
 * sin and cos of every rotation DOF come from one table-and-polynomial pass
   (:class:`~vhdsl.ir.rotations.TableSinCos`), a few rows at a time so that its
   scratch stays in cache; numpy's float64 sin, cos and tan are scalar libm calls on
@@ -23,8 +28,9 @@ MuJoCo per-frame loop; benchmarks/fk.py):
 * Results are stored frames-last, (J, 3, N) and (J, 3 columns, 3 rows, N), so that
   each chunk writes contiguous rows; :class:`ForwardResult` exposes them as (N, J, 3)
   and (N, J, 3, 3) views. ``layout="C"`` computes each chunk in a scratch block and
-  transposes it into C-ordered results (:func:`_transpose_chunk`, two passes that
-  stay in cache): cheaper than ``np.ascontiguousarray`` of the views afterwards.
+  transposes it into C-ordered results (:func:`_transpose_chunk`, two passes per
+  block of frames that stay in L2): cheaper than ``np.ascontiguousarray`` of the
+  views afterwards.
 
 Velocities are the seed's Eq. 5, V^i = Ŝ^i_{i−1} V^{i−1} + n^i φ̇^i, applied DOF by DOF
 in the world frame: a rotation DOF adds (R a) q̇ to ω; a translation DOF by d = (R a) q
@@ -64,7 +70,11 @@ class KinematicPlan:
 
     ``steps[j]`` = (parent, offset terms [(axis m, o_m)] for o_m ≠ 0, rest rotation or
     None for the identity, DOF steps [(kind, DOF index, row in the chunk's sin/cos
-    block, coordinate axis k or the axis vector, sign)] in written order).
+    block, axis, sign)] in written order). ``axis`` is the coordinate axis k of a
+    translation, the axis vector of an oblique DOF, and for a rotation about ±e_k the
+    tuple (k, the view of the two columns it mixes, those columns i and j, where
+    sin·c_j and sin·c_i sit in that view, and the ufuncs that add ±sin·c_j to c_i and
+    subtract it from c_j).
     """
 
     def __init__(self, skeleton):
@@ -88,7 +98,14 @@ class KinematicPlan:
                 coord = _coordinate_axis(dof.axis)
                 if dof.kind == "rotation":
                     if coord:
-                        dofs.append((_ROTATION, d, trig_row[d], coord[0], coord[1]))
+                        # What the chunk loop needs for R·Rot(±e_k, q), looked up once here
+                        # (see _PAIRS): k, the pair's view, its two columns, where each
+                        # reads sin·(the other) in sin_pair, and the ufuncs for ± sin.
+                        k, sign = coord
+                        first, second = _PAIR_ORDER[k]
+                        gain, lose = (np.add, np.subtract) if sign > 0 else (np.subtract, np.add)
+                        step = (k, _PAIRS[k], first, second, 1 - _POS[k], _POS[k], gain, lose)
+                        dofs.append((_ROTATION, d, trig_row[d], step, sign))
                     else:
                         dofs.append((_ROTATION_GENERAL, d, trig_row[d], np.array(dof.axis), 0.0))
                 else:
@@ -149,7 +166,7 @@ class KinematicPlan:
         pos_s, rot_s = np.empty((J, 3, size)), np.empty((J, 3, 3, size))
         lin_s = np.empty((J, 3, size)) if with_velocity else None
         ang_s = np.empty((J, 3, size)) if with_velocity else None
-        tmp = np.empty((max(1, size // TRANSPOSE_BLOCK), 9 * J, TRANSPOSE_BLOCK))
+        tmp = np.empty((9 * J, TRANSPOSE_BLOCK))
         for start in range(0, n, size):
             stop = min(n, start + size)
             m = stop - start
@@ -217,6 +234,11 @@ class KinematicPlan:
                 # The root's frame is its rest transform in the world: columns of R0.
                 R[...] = _EYE_COLUMNS if rest is None else rest.T[:, :, None]
                 source = R
+                # While R is still that constant (the root's translations, then its
+                # first rotation), a DOF's rows are sums of constants times one row of
+                # q or sin/cos: zero and unit entries are skipped (_combine_rows).
+                # Without q̇ only: the velocity terms keep the general path.
+                constant = (_EYE if rest is None else rest.T) if w is None else None
                 p[...] = 0.0
                 for m, value in offset:
                     p[m] = value
@@ -224,6 +246,7 @@ class KinematicPlan:
                     w[...] = 0.0
                     v[...] = 0.0
             else:
+                constant = None
                 Rp = rot[parent]
                 source = Rp
                 if offset:
@@ -252,37 +275,45 @@ class KinematicPlan:
                                 R[m] += buf
                     source = R
             for kind, d_index, trig, axis, sign in dofs:
+                if constant is not None:
+                    if kind == _TRANSLATION:  # p += R0 e_axis · (±q)
+                        _combine_rows(p, sign * constant[axis], angles[d_index], None, None, buf[0], add=True)
+                        continue
+                    if kind == _ROTATION:  # R0·Rot(±e_k, q): the two columns it mixes
+                        s, c = sines[trig], cosines[trig]
+                        first, second = axis[2], axis[3]
+                        _combine_rows(R[first], constant[first], c, sign * constant[second], s, buf[0])
+                        _combine_rows(R[second], constant[second], c, -sign * constant[first], s, buf[0])
+                        constant = None
+                        continue
+                    constant = None
                 if kind == _ROTATION:
                     s, c = sines[trig], cosines[trig]
+                    k, pair, first, second, other_first, other_second, gain, lose = axis
                     if w is not None:
                         # ω += (R a) q̇; R a is the same before and after rotating about a.
-                        np.multiply(source[axis], qdt[d_index], out=buf)
-                        if sign > 0:
-                            w += buf
-                        else:
-                            w -= buf
-                    # R·Rot(±e_axis, q) mixes only the other two columns i, k:
-                    # c_i' = cos·c_i ± sin·c_k, c_k' = cos·c_k ∓ sin·c_i. The two
+                        np.multiply(source[k], qdt[d_index], out=buf)
+                        gain(w, buf, out=w)
+                    # R·Rot(±e_k, q) mixes only the other two columns i, j:
+                    # c_i' = cos·c_i ± sin·c_j, c_j' = cos·c_j ∓ sin·c_i. The two
                     # columns are one (2, 3, n) view, so each product is one call.
                     # Reading from ``source`` and writing to R saves copying the
-                    # parent's rows first.
-                    pair = _PAIRS[axis]
-                    first, second = _PAIR_ORDER[axis]
-                    np.multiply(source[pair], s, out=sin_pair)
+                    # parent's rows first. Explicit ``out=`` rather than ``R[pair] *= c``,
+                    # which would index R a second time to store the result.
+                    columns = source[pair]
+                    np.multiply(columns, s, out=sin_pair)
                     if source is R:
-                        R[pair] *= c
+                        np.multiply(columns, c, out=columns)
                     else:
-                        np.copyto(R[axis], source[axis])
-                        np.multiply(source[pair], c, out=R[pair])
+                        np.copyto(R[k], source[k])
+                        np.multiply(columns, c, out=R[pair])
                         source = R
-                    # sin_pair holds sin·(the pair in storage order); ``first`` is the
-                    # column that gains +sign·sin·(the other one).
-                    if sign > 0:
-                        R[first] += sin_pair[1 - _POS[axis]]
-                        R[second] -= sin_pair[_POS[axis]]
-                    else:
-                        R[first] -= sin_pair[1 - _POS[axis]]
-                        R[second] += sin_pair[_POS[axis]]
+                    # sin_pair holds sin·(the pair in storage order): ``first`` gains
+                    # ±sin·(the other column), ``second`` loses it.
+                    column = R[first]
+                    gain(column, sin_pair[other_first], out=column)
+                    column = R[second]
+                    lose(column, sin_pair[other_second], out=column)
                 else:
                     if source is not R:
                         np.copyto(R, source)
@@ -317,7 +348,47 @@ class KinematicPlan:
                 np.copyto(R, source)
 
 
-_EYE_COLUMNS = np.eye(3)[:, :, None]
+_EYE = np.eye(3)
+_EYE_COLUMNS = _EYE[:, :, None]
+
+
+def _combine_rows(out, a, x, b, y, scratch, add: bool = False) -> None:
+    """``out[m] = a[m]·x + b[m]·y`` (or ``+=`` with ``add``) for the rows m of a (3, n)
+    array, ``a``/``b`` three constants each (``b``/``y`` may be None), so that a zero
+    coefficient costs no pass and a unit one only a copy. The products and the sum are
+    the ones the general path computes, in the same order, so the result is the same."""
+    for m in range(3):
+        am = a[m]
+        bm = 0.0 if b is None else b[m]
+        row = out[m]
+        if add:
+            if am == 1.0:
+                np.add(row, x, out=row)
+            elif am == -1.0:
+                np.subtract(row, x, out=row)
+            elif am != 0.0:
+                np.multiply(x, am, out=scratch)
+                np.add(row, scratch, out=row)
+            continue
+        if am == 0.0 and bm == 0.0:
+            row[...] = 0.0
+            continue
+        u, v = x, y
+        if am == 0.0:
+            am, bm, u, v = bm, 0.0, y, None
+        if am == 1.0:
+            np.copyto(row, u)
+        elif am == -1.0:
+            np.negative(u, out=row)
+        else:
+            np.multiply(u, am, out=row)
+        if bm == 1.0:
+            np.add(row, v, out=row)
+        elif bm == -1.0:
+            np.subtract(row, v, out=row)
+        elif bm != 0.0:
+            np.multiply(v, bm, out=scratch)
+            np.add(row, scratch, out=row)
 _SINCOS = table_sincos()
 # Rotating about axis k mixes columns i = k+1 and j = k+2 (mod 3): c_i' = cos·c_i +
 # sin·c_j, c_j' = cos·c_j − sin·c_i. _PAIRS[k] views both columns at once in storage
@@ -332,23 +403,25 @@ def _transpose_chunk(src: np.ndarray, dst: np.ndarray, tmp: np.ndarray) -> None:
     (m, …), C-contiguous, for one chunk.
 
     numpy copies a transposed array element by element with one side strided, at
-    ~3.5 ns a value once the rows are more than a few KiB apart. Two passes are
-    cheaper: first runs of TRANSPOSE_BLOCK frames are copied contiguously into
-    ``tmp`` (blocks, entries, TRANSPOSE_BLOCK), then each small block, which fits in
-    L1, is transposed (~1 ns a value together). TRANSPOSE_BLOCK is not a power of two
-    because a power-of-two row stride maps the block's rows to the same cache sets.
+    ~3.5 ns a value once the rows are more than a few KiB apart. Two passes per block
+    of TRANSPOSE_BLOCK frames are cheaper: the block's runs are copied contiguously
+    into ``tmp`` (entries, TRANSPOSE_BLOCK), which then stays in L2 while it is
+    transposed into ``dst`` (~1 ns a value together). TRANSPOSE_BLOCK is not a power
+    of two because a power-of-two row stride maps the block's rows to the same cache
+    sets.
     """
     m = src.shape[-1]
     lead = src.shape[:-1]
     block = TRANSPOSE_BLOCK
-    blocks = m // block
-    k = blocks * block
-    if blocks:
+    k = (m // block) * block
+    if k:
         entries = int(np.prod(lead))
-        t = tmp.reshape(-1)[: blocks * entries * block].reshape(blocks, entries, block)
-        split = src[..., :k].reshape(lead + (blocks, block))
-        np.copyto(t.reshape((blocks,) + lead + (block,)), np.moveaxis(split, -2, 0))
-        np.copyto(dst[:k].reshape(blocks, block, entries), t.transpose(0, 2, 1))
+        t = tmp.reshape(-1)[: entries * block]
+        rows, frames = t.reshape(lead + (block,)), t.reshape(entries, block).T
+        out = dst[:k].reshape(k // block, block, entries)
+        for i in range(k // block):
+            np.copyto(rows, src[..., i * block : (i + 1) * block])
+            np.copyto(out[i], frames)
     if k < m:
         np.copyto(dst[k:], np.moveaxis(src[..., k:], -1, 0))
 

@@ -39,23 +39,26 @@ class TableSinCos:
     """sin and cos of float64 angles together, from a table and a short polynomial.
 
     numpy's float64 sin, cos and tan are scalar libm calls on AVX2 machines (14–20 ns
-    per value here), while its elementwise multiply is about 0.3 ns: this spends ~25
-    such passes per angle instead. The angle x = k·h + r, with h = 2π/1024, k = rint(x/h)
-    and |r| ≤ h/2 ≈ 3.1e-3 (Cody–Waite: h in two parts, the first with 32 significant
+    per value here), while its elementwise multiply is about 0.3 ns: this spends ~23
+    such passes per angle instead. The angle x = k·h + r, with h = 2π/4096, k = rint(x/h)
+    and |r| ≤ h/2 ≈ 7.7e-4 (Cody–Waite: h in two parts, the first with 32 significant
     bits, so k·h_hi is exact and x − k·h_hi has no cancellation error for |x| < 2^21·h,
-    about 6,400 rad). Then sin x = S_k·cos r + C_k·sin r and cos x = C_k·cos r − S_k·sin r,
+    about 3,200 rad). Then sin x = S_k·cos r + C_k·sin r and cos x = C_k·cos r − S_k·sin r,
     with S_k = sin(k·h), C_k = cos(k·h) from tables built once (from the exact k·h, so
-    sin π is 0 there) and sin r = r − r³/6 + r⁵/120, 1 − cos r = r²/2 − r⁴/24 (the next
-    terms are below 2e-18). The result is within 2.3e-16 of np.sin / np.cos (about
-    1 ulp of values near 1; tested); angles beyond the reduction's range (and inf/NaN)
-    fall back to them.
+    sin π is 0 there) and sin r = r − r³/6, 1 − cos r = r²/2 − r⁴/24 (the next terms are
+    below 3e-18). The result is within 2.3e-16 of np.sin / np.cos (about 1 ulp of values
+    near 1; tested); angles beyond the reduction's range (and inf/NaN) fall back to them.
+
+    The table has 4,096 entries rather than 1,024 because a smaller |r| lets sin r drop
+    its r⁵ term: two passes fewer, while numpy's gather costs the same from a 64 KiB
+    table as from a 16 KiB one.
 
     The rounding to k uses the 1.5·2^52 trick: adding it leaves rint(x/h) in the low
     bits of the sum, so the table index is a bit mask of the sum's integer view.
     """
 
-    SIZE = 1024  # table entries; S and C together 16 KiB, so they stay in L1
-    LIMIT = 6000.0  # |x| in rad below which the reduction is exact (see above)
+    SIZE = 4096  # table entries; S and C together 64 KiB
+    LIMIT = 3000.0  # |x| in rad below which the reduction is exact (see above)
 
     def __init__(self):
         import math
@@ -114,9 +117,7 @@ class TableSinCos:
         np.take(self.cos_table, index, out=table_c, mode="clip")
         z = u
         np.multiply(r, r, out=z)
-        np.multiply(z, 1.0 / 120.0, out=s)  # s = sin r
-        s -= 1.0 / 6.0
-        s *= z
+        np.multiply(z, -1.0 / 6.0, out=s)  # s = sin r
         s *= r
         s += r
         np.multiply(z, -1.0 / 24.0, out=c)  # c = 1 − cos r
