@@ -97,27 +97,8 @@ def test_own_output_imports_to_the_same_skeleton_and_limits(own):
                 assert np.abs(position - centres[f"hanim_{name}"]).max() <= 1e-9, (x3d, name)
         # the rest pose is written with round-trip digits: vhc's own FK comes back
         assert np.abs(rest - sk.rest_pose().positions[0]).max() <= 1e-9, x3d
-        if source.stem not in LIMITS_KNOWN:
-            assert_same_limits(sk, ik, x3d)
+        assert_same_limits(sk, ik, x3d)
         assert [m for m in imported.motion_names] == [motion]
-
-
-# The constrained gymnastics clip drives both shoulders to their rx limit (a quarter
-# turn, gimbal lock for rz-rx-ry); read back from the written orientations, some keys
-# decompose about 0.12° beyond that limit in every axis order, so the importer drops
-# the shoulders' limits (its note says so). Found at the end of the session that changed
-# the clip; a strict expected failure until the importer handles keys at gimbal lock.
-LIMITS_KNOWN = {"gymnastics"}
-
-
-@pytest.mark.xfail(strict=True, reason="gymnastics' shoulders at gimbal lock come back without their limits (see LIMITS_KNOWN)")
-def test_own_output_of_a_motion_at_gimbal_lock_keeps_its_limits(own):
-    import vhdsl
-
-    cases = [(source, motion, x3d, vh) for source, motion, x3d, vh in own if source.stem in LIMITS_KNOWN]
-    assert cases
-    for source, motion, x3d, vh in cases:
-        assert_same_limits(vhdsl.load(source).motion(motion).skeleton, vhdsl.load(vh).skeleton(), x3d)
 
 
 def assert_same_limits(sk, ik, where):

@@ -13,8 +13,10 @@ What is read (docs/cli.md#vhc-import has the user's version):
   ``llimit``/``ulimit`` gets ``dof rz, rx, ry`` (Z-X-Y, the order of HAnimMotion and BVH
   channels: R = Rz·Rx·Ry, which any rotation can be written as, so every keyed
   orientation is reproduced exactly); with limits, the axes whose range is not (0, 0)
-  get a DOF each, in the same Z-X-Y order, with those limits. A joint whose
-  ``translation`` a motion sets also gets ``tx, ty, tz`` first;
+  get a DOF each, with those limits, in the first order (Z-X-Y first) in which every
+  keyed rotation is inside them, decided in rotation space to the file's written digits
+  (``hanim_limits.py``: right at gimbal lock too), else the limits are dropped. A joint
+  whose ``translation`` a motion sets also gets ``tx, ty, tz`` first;
 * segments: ``mass`` (kg); sites: their position relative to the joint;
 * names: in an X3D 3.x file (whose H-Anim is ISO/IEC 19774:2006, with H-Anim 1.1's
   names) a 2006 name becomes its HAnim 2.0 name (``vhdsl.hanim``) and keeps the
@@ -46,6 +48,7 @@ import numpy as np
 from vhdsl import hanim
 from vhdsl.diagnostics import Diagnostic, diagnostic
 from vhdsl.hanim.rotations import about_axes, axis_angle_matrices, euler, quaternion
+from vhdsl.importers import hanim_limits
 from vhdsl.importers.hanim_scene import Element, X3DError
 from vhdsl.source import SourceFile, Span
 
@@ -60,6 +63,8 @@ _RESERVED = {"skeleton", "joint", "segment", "site", "motion", "use", "of", "roo
 ZXY = ("rz", "rx", "ry")
 AXIS = {"rx": 0, "ry": 1, "rz": 2}
 LOCKED = 1e-5  # rad: a turn about a locked axis up to this is the file's rounding (6 decimals)
+# (whether keys are inside a joint's limits is decided in rotation space, to the file's
+# own written digits: hanim_limits.py)
 
 
 class BadField(Exception):
@@ -347,7 +352,7 @@ class _Reader:
         motion_names: set[str] = set()
         for timer in [e for e in self.all if e.tag == "TimeSensor" and "USE" not in e.attrs]:
             tdef = timer.attrs.get("DEF")
-            tracks = []  # (joint index, "rotation" | "translation", times fractions, values)
+            tracks = []  # (joint index, "rotation" | "translation", times fractions, values, rounding (rad))
             for k, r in out_of.get(tdef, []):
                 if r.attrs.get("fromField") != "fraction_changed":
                     continue
@@ -374,7 +379,9 @@ class _Reader:
                     if np.any(np.diff(key) < 0):
                         self.notes.append(f"{interp.attrs.get('DEF')}: its keys do not increase; not imported")
                         continue
-                    tracks.append((by_element[id(target)], kind, key, values))
+                    # how far a key read may be from the written one (geodesic rad)
+                    off = hanim_limits.tolerance(hanim_limits.rounding(interp.attrs.get("keyValue")), 0.0) if kind == "rotation" else 0.0
+                    tracks.append((by_element[id(target)], kind, key, values, off))
             if not tracks:
                 continue
             stem = re.sub(r"(?i)[-_]?timer$", "", tdef or "") or tdef
@@ -384,7 +391,7 @@ class _Reader:
                 raise BadField(timer, "cycleInterval", "is not positive (a TimeSensor's cycle must last)")
             loop = (timer.attrs.get("loop") or "false").strip().lower() == "true"
             raw.append({"name": name, "original": tdef, "element": timer, "duration": cycle, "loop": loop, "tracks": tracks})
-            for j, kind, _, _ in tracks:
+            for j, kind, *_ in tracks:
                 if kind == "translation":
                     plan.joints[j].translated = True
         left = len(routes) - len(used)
@@ -393,19 +400,24 @@ class _Reader:
         dense = [d for d in (self._hanim_motion(plan, e, len(raw) + k) for k, e in enumerate(self.hanim_motions)) if d is not None]
         turns: dict[int, list] = {}
         for m in raw:
-            for j, kind, _, values in m["tracks"]:
+            for j, kind, _, values, off in m["tracks"]:
                 if kind == "rotation":
                     joint = plan.joints[j]
-                    turns.setdefault(j, []).append(joint.L.T @ joint.R.T @ axis_angle_matrices(values) @ joint.L)
+                    turns.setdefault(j, []).append((joint.L.T @ joint.R.T @ axis_angle_matrices(values) @ joint.L, off))
         for m in dense:
             for j, track in m["joints"].items():
                 if track["rotation"] is not None:
                     joint = plan.joints[j]
-                    turns.setdefault(j, []).append(joint.L.T @ joint.R.T @ track["rotation"] @ joint.L)
+                    turns.setdefault(j, []).append((joint.L.T @ joint.R.T @ track["rotation"] @ joint.L, track["off"]))
                 if track["position"] is not None:
                     plan.joints[j].translated = True
         for i, j in enumerate(plan.joints):
-            j.order = self._order(j, np.concatenate(turns[i]) if i in turns else np.zeros((0, 3, 3)))
+            keyed = turns.get(i, [])
+            j.order = self._order(
+                j,
+                np.concatenate([D for D, _ in keyed]) if keyed else np.zeros((0, 3, 3)),
+                np.concatenate([np.full(len(D), off) for D, off in keyed]) if keyed else np.zeros(0),
+            )
             j.dofs = self._dofs(j)
         plan.motions = [self._motion(plan, m) for m in raw] + [self._dense(plan, m) for m in dense]
 
@@ -452,6 +464,7 @@ class _Reader:
             if a.get(field_) not in (None, default) and not (field_ == "endFrame" and a.get(field_).strip() in ("-1", "0", str(len(frames) - 1))):
                 self.notes.append(f"HAnimMotion {label}: its {field_} ({a.get(field_)}) is not honoured; every frame is imported")
         out = {}
+        rounding = hanim_limits.rounding(text)
         for name, (channels, start) in zip(joints, layout):
             if name not in by_name:
                 self.notes.append(f"HAnimMotion {label}: joint `{name}` is not in the skeleton; its channels are not imported")
@@ -470,7 +483,9 @@ class _Reader:
                 position[:] = given
                 for c, col in moves:
                     position[:, CHANNELS[c]] = frames[:, col]
-            out[j] = {"rotation": rotation, "position": position, "channels": channels, "turns": turns, "tokens": (tokens, column)}
+            # Euler channels in degrees, each rounded by the file's digits
+            off = hanim_limits.tolerance(np.radians(rounding), 0.0, euler_keys=len(turns)) if turns else 0.0
+            out[j] = {"rotation": rotation, "position": position, "channels": channels, "turns": turns, "tokens": (tokens, column), "off": off}
         if not out:
             return None
         name, _ = self.vh_name("motion", label, f"motion{index}")
@@ -502,20 +517,21 @@ class _Reader:
                     columns.append((joint.name, d, "deg", tokens[col::width]))
                 continue
             D = joint.L.T @ joint.R.T @ track["rotation"] @ joint.L
-            angles = self._angles(D, list(joint.order))[0]
-            if joint.limits is not None:
-                bounds = [(lo, hi) for d, lo, hi in joint.dofs if d.startswith("r")]
-                angles = np.clip(_within_limits(angles, bounds), [lo for lo, _ in bounds], [hi for _, hi in bounds])
+            angles = self._limited(joint, D)
             for k, d in enumerate(joint.order):
                 columns.append((joint.name, d, "rad", _texts(angles[:, k])))
         return {**m, "columns": columns}
 
-    def _order(self, j: Joint, turns: np.ndarray) -> tuple[str, ...]:
+    def _order(self, j: Joint, turns: np.ndarray, off: np.ndarray) -> tuple[str, ...]:
         """The rotation DOFs of ``j``, in order: rz, rx, ry for a free joint; for a
         limited one its unlocked axes, in the first order (Z-X-Y first) in which every
         keyed rotation ``turns`` (N, 3, 3) is a rotation about those axes alone (to the
-        file's rounding) with angles inside the limits. When no order keeps the motion
-        inside the file's own limits, the rotation is kept and the limits dropped."""
+        file's rounding) inside the limits: some angles inside the limits make a
+        rotation within the key's rounding ``off`` (N,) (plus the limits' rounding) of
+        it, decided in rotation space (hanim_limits.py), so a key at gimbal lock whose
+        decomposition splits its angles outside the limits is inside when another split
+        is. When no order keeps the motion inside the file's own limits, the rotation is
+        kept and the limits dropped."""
         if j.limits is None:
             return ZXY
         lo, hi = j.limits
@@ -523,25 +539,35 @@ class _Reader:
         if not free or not len(turns):
             return tuple(free)
         bounds = [(float(min(lo[AXIS[d]], hi[AXIS[d]])), float(max(lo[AXIS[d]], hi[AXIS[d]]))) for d in ZXY]
-        representable = None
+        e = j.element.attrs
+        off = off + hanim_limits.tolerance(0.0, hanim_limits.rounding(f"{e.get('llimit') or ''} {e.get('ulimit') or ''}"))
+        representable, worst = None, None
         for perm in itertools.permutations(free):
             angles, residual = self._angles(turns, perm)
             if residual.max() > LOCKED:
                 continue
             representable = representable or perm
-            limits = [bounds[ZXY.index(d)] for d in perm]
-            inside = _within_limits(angles, limits)
-            # inside to the file's rounding (key values and limits may be written with
-            # different digits: a key at its limit is not outside it)
-            if all(((inside[:, k] >= l - LOCKED) & (inside[:, k] <= h + LOCKED)).all() for k, (l, h) in enumerate(limits)):
+            limits = np.array([bounds[ZXY.index(d)] for d in perm])
+            beyond = hanim_limits.beyond(turns, tuple(AXIS[d] for d in perm), limits[:, 0], limits[:, 1], off)
+            if beyond <= 0:  # every key: some in-limit angles make it, to the rounding
                 return tuple(perm)
+            worst = beyond if worst is None else min(worst, beyond)
         if representable is None:
             self.notes.append(f"joint {j.name}: the motions turn it about an axis its limits lock (llimit = ulimit = 0); that part of its rotation is dropped")
             return tuple(free)
-        self.notes.append(f"joint {j.name}: its motions go outside its own llimit/ulimit in every axis order; its limits are dropped")
+        self.notes.append(f"joint {j.name}: its motions go outside its own llimit/ulimit in every axis order (by {math.degrees(worst):.3g} deg or more beyond the file's rounding); its limits are dropped")
         j.limits = None
-        j.locked = [d for d in ZXY if d not in free]
         return tuple(representable)
+
+    def _limited(self, joint: Joint, D: np.ndarray) -> np.ndarray:
+        """(N, len(order)) angles about ``joint``'s rotation DOFs for its DOF rotations
+        ``D`` (N, 3, 3): for a limited joint the in-limit angles whose rotation is nearest
+        (a key inside already keeps its exact angles), else the decomposition."""
+        names = list(joint.order)
+        if joint.limits is None:
+            return self._angles(D, names)[0]
+        bounds = np.array([(lo, hi) for d, lo, hi in joint.dofs if d.startswith("r")])
+        return hanim_limits.inside(D, tuple(AXIS[d] for d in names), bounds[:, 0], bounds[:, 1])[0]
 
     @staticmethod
     def _angles(turns: np.ndarray, order) -> tuple[np.ndarray, np.ndarray]:
@@ -564,7 +590,7 @@ class _Reader:
         values that reproduce each key's orientation / position exactly."""
         keys: dict[float, list] = {}
         jumps = []
-        for j, kind, key, values in m["tracks"]:
+        for j, kind, key, values, _ in m["tracks"]:
             joint = plan.joints[j]
             key, values, jumped = _hold_ends(key, values, kind, m["loop"])
             if jumped:
@@ -574,11 +600,7 @@ class _Reader:
                 # the DOF rotation (rest frame to keyed frame), in the joint's own axes
                 D = joint.L.T @ joint.R.T @ axis_angle_matrices(values) @ joint.L
                 names = list(joint.order)
-                angles = self._angles(D, names)[0] if names else np.zeros((len(D), 0))
-                if joint.limits is not None and names:
-                    bounds = [(lo, hi) for d, lo, hi in joint.dofs if d.startswith("r")]
-                    # a key at its limit, past it by the file's rounding, is at the limit
-                    angles = np.clip(_within_limits(angles, bounds), [lo for lo, _ in bounds], [hi for _, hi in bounds])
+                angles = self._limited(joint, D) if names else np.zeros((len(D), 0))
                 for t, row in zip(times, angles):
                     keys.setdefault(float(t), []).extend((joint.name, d, float(row[k])) for k, d in enumerate(names))
             else:
@@ -614,33 +636,6 @@ def _axis_turns(axis: int, angles: np.ndarray) -> np.ndarray:
 def _texts(values: np.ndarray) -> list:
     """Each value as its shortest round-trip text (``repr``): reads back as the same double."""
     return list(map(repr, (np.asarray(values, dtype=float) + 0.0).tolist()))  # + 0.0: no -0.0
-
-
-def _within_limits(angles: np.ndarray, limits: list) -> np.ndarray:
-    """The same rotations with each angle moved by ±2π into its DOF's limits where that
-    brings it inside, and for three angles the other Tait-Bryan set (a ± π, π − b, c ± π)
-    where that fits better (the composed rotation is unchanged either way)."""
-    lo = np.array([l for l, _ in limits])
-    hi = np.array([h for _, h in limits])
-
-    def wrap(a):
-        a = a.copy()
-        for shift in (2 * np.pi, -2 * np.pi):
-            moved = a + shift
-            better = ((a < lo - 1e-12) | (a > hi + 1e-12)) & (moved >= lo - 1e-12) & (moved <= hi + 1e-12)
-            a = np.where(better, moved, a)
-        return a
-
-    def outside(a):
-        return (np.maximum(lo - a, 0) + np.maximum(a - hi, 0)).sum(axis=1)
-
-    first = wrap(angles)
-    if angles.shape[1] != 3:
-        return first
-    other = angles + np.array([np.pi, 0.0, np.pi])
-    other[:, 1] = np.pi - angles[:, 1]
-    other = wrap(np.where(other > np.pi, other - 2 * np.pi, other))
-    return np.where((outside(other) < outside(first))[:, None], other, first)
 
 
 def _hold_ends(key: np.ndarray, values: np.ndarray, kind: str, loop: bool):
