@@ -76,12 +76,18 @@ def accepted(keys: list[str], head: str) -> list[str]:
 
 
 def spy_on_key_reader(monkeypatch) -> list:
-    """What the key reader returns for each key it is offered (None: it left the key
-    to the token path), appended to the list returned, in order."""
+    """What the key reader returns each time it is offered a key (None: it left the key
+    to the token path; else a run of keys and its end), appended to the list returned,
+    in order."""
     results = []
     name, read = parser._SHORTCUTS["KEY"]
     monkeypatch.setitem(parser._SHORTCUTS, "KEY", (name, lambda *args: results.append(read(*args)) or results[-1]))
     return results
+
+
+def keys_seen(results) -> int:
+    """How many keys the reader was shown: one per refusal, a run's length per run."""
+    return sum(len(result[0]) if result is not None else 1 for result in results)
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -93,8 +99,9 @@ def test_generated_key_lines_parse_to_the_same_ast_with_spans(seed, monkeypatch)
     text = SKELETON + head + "".join(ok) + "}\n"
     results = spy_on_key_reader(monkeypatch)
     assert fast_parse(text).to_json() == slow_parse(text).to_json()
-    taken = sum(1 for result in results if result is not None)
-    assert len(results) == len(ok) and 0 < taken < len(ok)  # both the key reader and the fallback were exercised
+    taken = sum(len(result[0]) for result in results if result is not None)
+    assert keys_seen(results) == len(ok) and 0 < taken < len(ok)  # both the key reader and the fallback were exercised
+    assert sum(result is not None for result in results) > 1  # runs end at a key the reader leaves to the token path
 
 
 def test_every_example_and_stdlib_file_parses_the_same():
@@ -228,7 +235,7 @@ def test_keys_with_gaps_and_comments_between_any_tokens(seed, monkeypatch):
     results = spy_on_key_reader(monkeypatch)
     text = SKELETON + "motion m of S {\n" + "".join(ok) + "}\n"
     assert fast_parse(text).to_json() == slow_parse(text).to_json()
-    assert len(results) == len(ok) and sum(r is not None for r in results) > 0.9 * len(ok)
+    assert keys_seen(results) == len(ok) and sum(len(r[0]) for r in results if r is not None) > 0.9 * len(ok)
 
 
 def test_an_inlined_list_grows_in_place():

@@ -27,7 +27,7 @@ def field_names(cls: type) -> tuple[str, ...]:
 
 def field_values(node: ast.Node) -> list:
     """The values of ``node``'s compared fields, in :func:`field_names` order."""
-    values = node.__dict__
+    values = ast.node_dict(node)
     return [values[name] for name in field_names(type(node))]
 
 
@@ -53,7 +53,7 @@ def same_ast(a, b) -> bool:
         if isinstance(x, ast.Node):
             if type(x) is not type(y):
                 return False
-            dx, dy = x.__dict__, y.__dict__
+            dx, dy = ast.node_dict(x), ast.node_dict(y)
             for name in field_names(type(x)):
                 push((dx[name], dy[name]))
         elif isinstance(x, list):

@@ -259,7 +259,7 @@ def unit_at(module: ast.Module | None, offset: int) -> tuple[str, Span] | None:
             span = Span(node.span.path, data_end - len(unit.encode("utf-8")), data_end)
             if _inside(span, offset):
                 return unit, span
-        for value in node.__dict__.values():
+        for value in ast.node_dict(node).values():
             children = value if isinstance(value, list) else (value,)
             for child in children:
                 if isinstance(child, ast.Node) and child.span.start <= offset <= child.span.end:

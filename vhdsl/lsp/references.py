@@ -45,7 +45,7 @@ def _walk(node) -> Iterator[ast.Node]:
     while stack:
         current = stack.pop()
         yield current
-        for value in current.__dict__.values():
+        for value in ast.node_dict(current).values():
             if isinstance(value, ast.Node):
                 stack.append(value)
             elif isinstance(value, list):

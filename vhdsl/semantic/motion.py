@@ -10,6 +10,7 @@ limits; frame tables have one column per channel, and their values respect the l
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -21,6 +22,7 @@ from vhdsl.semantic.repeated import given_twice
 from vhdsl.semantic.units import ANGLE, CYCLE, FREQUENCY, LENGTH, TIME, EvalError, Scope
 from vhdsl.source import SourceFile, Span
 from vhdsl.syntax import ast
+from vhdsl.syntax.keys import AXIS_NAMES, UNIT_NAMES, KeyRun
 
 
 #: The slowest frame rate accepted (Hz): with MAX_MAGNITUDE[TIME] it bounds a table's
@@ -35,7 +37,7 @@ CONSTRAINT_NODES = (ast.PlantDecl, ast.PinDecl, ast.ReachDecl, ast.FloorDecl)
 def from_decl(decl: ast.MotionDecl) -> ast.FromDecl | None:
     """The motion's ``from`` statement, if it has one (a composed motion, built by
     :mod:`.compose`, imported only when a module has one)."""
-    return next((item for item in decl.items if isinstance(item, ast.FromDecl)), None)
+    return next((item for item in ast.motion_items(decl) if isinstance(item, ast.FromDecl)), None)
 
 
 def _fmt(value: float, kind: str) -> str:
@@ -87,7 +89,7 @@ class MotionBuilder:
         return dof
 
     def build(self) -> Motion | None:
-        constraints = [item for item in self.decl.items if isinstance(item, CONSTRAINT_NODES)]
+        constraints = [item for item in ast.motion_items(self.decl) if isinstance(item, CONSTRAINT_NODES)]
         motion, scope = self._build()
         if motion is not None and constraints:
             from vhdsl.semantic.constraints import build_constraints  # only a constrained motion needs it
@@ -112,11 +114,11 @@ class MotionBuilder:
         # Motion values may use the bound skeleton's parameters (`-0.02 H`, `0.1 * height`).
         scope = Scope({name: units.Value(value, skeleton.param_kinds[name]) for name, value in skeleton.params.items()})
         settings: dict[type, ast.Node] = {}
-        keys: list[ast.KeyDecl] = []
-        for item in decl.items:
+        keys: list = []  # KeyDecl nodes and runs of simple keys (KeyRun), in order
+        for item in ast.motion_items(decl):
             if isinstance(item, CONSTRAINT_NODES):
                 continue
-            if isinstance(item, ast.KeyDecl):
+            if type(item) is KeyRun or isinstance(item, ast.KeyDecl):
                 keys.append(item)
             elif type(item) in settings:
                 keyword = type(item).__name__.removesuffix("Decl").lower()
@@ -141,7 +143,7 @@ class MotionBuilder:
                     "VH406",
                     "a motion is either keys or a frame table, not both",
                     dense[0].span,
-                    labels=[Label(keys[0].span, "first key")],
+                    labels=[Label(keys[0].key(0).span if type(keys[0]) is KeyRun else keys[0].span, "first key")],
                     help="split it into two motions",
                 )
             )
@@ -158,40 +160,40 @@ class MotionBuilder:
                 )
             )
             return None, scope
+        self._scope = scope
         return self._keys(motion, keys, scope, duration, settings.get(ast.DurationDecl)), scope
 
     # ------------------------------------------------------------------ keys
-    def _keys(self, motion: Motion, decls: list[ast.KeyDecl], scope: Scope, duration, duration_decl) -> Motion | None:
-        times: list[tuple[float, bool, ast.KeyDecl]] = []
-        for key in decls:
-            value = self._eval(units.evaluate, key.time, scope)
-            if value is None:
-                continue
-            if value.dim not in (TIME, CYCLE):
-                if value.dim == units.NONE:
-                    self.report(
-                        diagnostic(
-                            "VH110",
-                            "a key time needs a unit: seconds or a fraction of the cycle",
-                            key.time.span,
-                            label="no unit",
-                            help=f"write e.g. `{units._shown_number(key.time) or '0.5'} s`, `45 %` or `0.45 cycle`",
-                        )
-                    )
-                else:
-                    self.report(
-                        diagnostic(
-                            "VH111",
-                            f"a key time must be a time or a fraction of the cycle, not {units.kind_name(value.dim)}",
-                            key.time.span,
-                            help="give the time in s or ms, or as a fraction of the cycle in % or cycle, e.g. `key 0.5 s` or `key 50 %`",
-                        )
-                    )
-                continue
-            times.append((value.si, value.dim == CYCLE, key))
+    # The keys come as KeyDecl nodes and as runs of simple keys (KeyRun: columns). A
+    # run's keys are checked vectorised (unit factors, ranges, order, limits); a key
+    # that any check fails, and every KeyDecl node, takes the per-key path below, in
+    # key order, so the diagnostics are exactly those the per-key path gives for all
+    # (tests/semantic/test_key_runs.py holds the two to it). A key's node is only built
+    # for that path.
+    def _keys(self, motion: Motion, segments: list, scope: Scope, duration, duration_decl) -> Motion | None:
+        table = _KeyTable(segments)
+        count = table.count
+        t = np.zeros(count)
+        cycle = np.zeros(count, dtype=bool)
+        fast = np.zeros(count, dtype=bool)
+        units_of = _UnitTable(scope)
+        for offset, run in table.runs():
+            u = run.time_units.astype(np.intp) + 1
+            si = run.times * units_of.factor[u]
+            t[offset : offset + len(run)] = si
+            cycle[offset : offset + len(run)] = units_of.dim_code[u] == _CYCLE_CODE
+            with np.errstate(invalid="ignore", over="ignore"):
+                fast[offset : offset + len(run)] = units_of.time_ok[u] & np.isfinite(si) & (np.abs(si) <= units_of.bound[u])
+        valid = fast.copy()
+        for k in np.flatnonzero(~fast).tolist():
+            key = table.decl(k)
+            time = self._time(key)
+            if time is not None:
+                t[k], cycle[k], valid[k] = time[0], time[1], True
+        kept = np.flatnonzero(valid)
         if duration is None:
-            if any(is_cycle for _, is_cycle, _ in times):
-                first = next(k for _, c, k in times if c)
+            if cycle[kept].any():
+                first = table.decl(int(kept[cycle[kept]][0]))
                 self.report(
                     diagnostic(
                         "VH405",
@@ -201,7 +203,7 @@ class MotionBuilder:
                     )
                 )
                 return None
-            duration = max((t for t, _, _ in times), default=0.0)
+            duration = float(t[kept].max()) if len(kept) else 0.0
             if duration <= 0:
                 self.report(
                     diagnostic(
@@ -213,34 +215,66 @@ class MotionBuilder:
                 )
                 return None
         motion.duration = duration
-        keys: list[Key] = []
-        previous: tuple[float, ast.KeyDecl] | None = None
-        for t, is_cycle, decl in times:
-            seconds = t * duration if is_cycle else t
-            if seconds < -1e-12 or seconds > duration * (1 + 1e-12) + 1e-12:
+        seconds = np.where(cycle[kept], t[kept] * duration, t[kept])
+        slow = ~fast[kept] | table.assignments_fail(motion.skeleton, units_of)[kept]
+        slow |= (seconds < -1e-12) | (seconds > duration * (1 + 1e-12) + 1e-12)
+        slow[1:] |= seconds[1:] <= seconds[:-1]
+        built: dict[int, Key] = {}
+        for j in np.flatnonzero(slow).tolist():
+            decl = table.decl(int(kept[j]))
+            when = float(seconds[j])
+            if when < -1e-12 or when > duration * (1 + 1e-12) + 1e-12:
                 self.report(
                     diagnostic(
                         "VH403",
-                        f"this key at {seconds:g} s lies outside the motion's duration [0 s, {duration:g} s]",
+                        f"this key at {when:g} s lies outside the motion's duration [0 s, {duration:g} s]",
                         decl.time.span,
                         labels=[Label(duration_decl.span, "duration set here")] if duration_decl else [],
                         help="keys must lie between 0 and the duration",
                     )
                 )
-            if previous is not None and seconds <= previous[0]:
+            if j > 0 and when <= seconds[j - 1]:
                 self.report(
                     diagnostic(
                         "VH402",
-                        f"this key at {seconds:g} s is not after the key before it ({previous[0]:g} s)",
+                        f"this key at {when:g} s is not after the key before it ({float(seconds[j - 1]):g} s)",
                         decl.time.span,
-                        labels=[Label(previous[1].time.span, "previous key")],
+                        labels=[Label(table.decl(int(kept[j - 1])).time.span, "previous key")],
                         help="write keys in increasing time order",
                     )
                 )
-            previous = (seconds, decl)
-            keys.append(self._key(motion.skeleton, decl, seconds, scope))
-        motion.keys = keys
+            built[j] = self._key(motion.skeleton, decl, when, scope)
+        motion.keys = KeyList(table, kept, seconds, built)
         return motion
+
+    def _time(self, key: ast.KeyDecl) -> tuple[float, bool] | None:
+        """A key's time in SI and whether it was a fraction of the cycle, or None
+        (reported) when it is not a time."""
+        value = self._eval(units.evaluate, key.time, self._scope)
+        if value is None:
+            return None
+        if value.dim not in (TIME, CYCLE):
+            if value.dim == units.NONE:
+                self.report(
+                    diagnostic(
+                        "VH110",
+                        "a key time needs a unit: seconds or a fraction of the cycle",
+                        key.time.span,
+                        label="no unit",
+                        help=f"write e.g. `{units._shown_number(key.time) or '0.5'} s`, `45 %` or `0.45 cycle`",
+                    )
+                )
+            else:
+                self.report(
+                    diagnostic(
+                        "VH111",
+                        f"a key time must be a time or a fraction of the cycle, not {units.kind_name(value.dim)}",
+                        key.time.span,
+                        help="give the time in s or ms, or as a fraction of the cycle in % or cycle, e.g. `key 0.5 s` or `key 50 %`",
+                    )
+                )
+            return None
+        return value.si, value.dim == CYCLE
 
     def _key(self, skeleton: Skeleton, decl: ast.KeyDecl, seconds: float, scope: Scope) -> Key:
         key = Key(seconds, {}, decl.span, decl.time.span)
@@ -465,3 +499,170 @@ def _suggester(skeleton):
 
 
 _SUGGESTERS: dict = {}
+
+
+# ---------------------------------------------------------------------- key columns
+_ANGLE_CODE, _LENGTH_CODE, _CYCLE_CODE, _OTHER_CODE = 0, 1, 2, 3
+
+
+class _UnitTable:
+    """Per unit id of a run's columns (index ``id + 1``; 0: no unit): the SI factor
+    ``factor``, its kind ``dim_code`` (angle, length, cycle or other), ``bound`` (the
+    kind's MAX_MAGNITUDE) and ``time_ok`` (a key time may take it). A unit that the
+    per-key path would report (no unit, `H` without a `height`) has factor NaN, so no
+    number in it passes a check."""
+
+    def __init__(self, scope: Scope):
+        size = len(UNIT_NAMES) + 1
+        self.factor = np.full(size, np.nan)
+        self.dim_code = np.full(size, _OTHER_CODE, dtype=np.int8)
+        self.bound = np.zeros(size)
+        self.time_ok = np.zeros(size, dtype=bool)
+        for i, name in enumerate(UNIT_NAMES, start=1):
+            if name in units.UNITS:
+                factor, dim = units.UNITS[name]
+            else:
+                param, dim = units.RELATIVE_UNITS[name]
+                value = scope.params.get(param)
+                if value is None or value.dim != dim:
+                    continue
+                factor = value.si
+            self.factor[i] = factor
+            self.dim_code[i] = {ANGLE: _ANGLE_CODE, LENGTH: _LENGTH_CODE, CYCLE: _CYCLE_CODE}.get(dim, _OTHER_CODE)
+            self.bound[i] = units.MAX_MAGNITUDE.get(dim, np.inf)
+            self.time_ok[i] = dim in (TIME, CYCLE)
+
+
+class _KeyTable:
+    """A motion's keys in order over its segments (KeyDecl nodes and KeyRuns): key
+    ``k`` of all is ``decl(k)``; ``runs()`` the runs with the index of their first key."""
+
+    def __init__(self, segments: list):
+        self.segments = segments
+        sizes = [len(s) if type(s) is KeyRun else 1 for s in segments]
+        self.offsets = np.concatenate([[0], np.cumsum(sizes, dtype=np.int64)])
+        self.count = int(self.offsets[-1])
+
+    def runs(self):
+        for offset, segment in zip(self.offsets.tolist(), self.segments):
+            if type(segment) is KeyRun:
+                yield offset, segment
+
+    def locate(self, k: int):
+        index = int(np.searchsorted(self.offsets, k, side="right")) - 1
+        return self.segments[index], k - int(self.offsets[index])
+
+    def decl(self, k: int) -> ast.KeyDecl:
+        segment, local = self.locate(k)
+        return segment.key(local) if type(segment) is KeyRun else segment
+
+    def assignments_fail(self, skeleton: Skeleton, units_of: _UnitTable) -> np.ndarray:
+        """Per key: whether the per-key path must check its assignments (always, for a
+        KeyDecl node; for a run's key: a DOF set twice, an unknown joint or DOF, a
+        value of the wrong kind, out of range or outside the DOF's limits). Keeps each
+        run's SI values and names for :class:`KeyList`."""
+        fails = np.ones(self.count, dtype=bool)
+        self.si: dict[int, np.ndarray] = {}
+        self.pair_names: dict[int, tuple[np.ndarray, list[str]]] = {}
+        for offset, run in self.runs():
+            n = len(run)
+            per_key = np.diff(run.first)
+            key_of = np.repeat(np.arange(n), per_key)
+            pair = run.joints.astype(np.int64) * len(AXIS_NAMES) + run.axes
+            unique, inverse = np.unique(pair, return_inverse=True)
+            want = np.full(len(unique), -1, dtype=np.int8)  # -1: no such DOF
+            lo = np.full(len(unique), np.nan)
+            hi = np.full(len(unique), np.nan)
+            names = []
+            for i, p in enumerate(unique.tolist()):
+                joint_name, axis = run.names[p // len(AXIS_NAMES)], AXIS_NAMES[p % len(AXIS_NAMES)]
+                names.append(f"{joint_name}.{axis}")
+                joint = skeleton.joint(joint_name)
+                dof = joint.dof(axis) if joint is not None else None
+                if dof is not None:
+                    want[i] = _ANGLE_CODE if dof.kind == "rotation" else _LENGTH_CODE
+                    lo[i], hi[i] = dof.limits
+            u = run.units.astype(np.intp) + 1
+            si = run.values * units_of.factor[u]
+            with np.errstate(invalid="ignore", over="ignore"):
+                good = (units_of.dim_code[u] == want[inverse]) & np.isfinite(si) & (np.abs(si) <= units_of.bound[u])
+                good &= (lo[inverse] - 1e-9 <= si) & (si <= hi[inverse] + 1e-9)
+            bad = np.zeros(n, dtype=bool)
+            bad[key_of[~good]] = True
+            if len(pair):  # a DOF set twice in one key
+                combined = key_of * (len(run.names) * len(AXIS_NAMES)) + pair
+                order = np.argsort(combined, kind="stable")
+                twice = combined[order][1:] == combined[order][:-1]
+                bad[key_of[order][1:][twice]] = True
+            fails[offset : offset + n] = bad
+            self.si[offset] = si
+            self.pair_names[offset] = (inverse, names)
+        return fails
+
+
+class KeyList(Sequence):
+    """A keyed motion's checked keys (:class:`~vhdsl.semantic.model.Key`), in order,
+    built on first use: the keys of a run that passed every check from its columns,
+    the others as the per-key path built them. ``times`` (K,) holds every key's time
+    in seconds. Equal to a list of the same keys."""
+
+    def __init__(self, table: _KeyTable, kept: np.ndarray, seconds: np.ndarray, built: dict):
+        self.table, self.kept, self.times, self.built = table, kept, seconds, built
+        self._list: list[Key] | None = None
+
+    def __len__(self) -> int:
+        return len(self.kept)
+
+    def _build(self, j: int) -> Key:
+        found = self.built.get(j)
+        if found is not None:
+            return found
+        table = self.table
+        k = int(self.kept[j])
+        index = int(np.searchsorted(table.offsets, k, side="right")) - 1
+        offset = int(table.offsets[index])
+        run, local = table.segments[index], k - offset
+        path = run.path
+        a0, a1 = int(run.first[local]), int(run.first[local + 1])
+        si = table.si[offset][a0:a1].tolist()
+        inverse, names = table.pair_names[offset]
+        spans = run.spans[a0:a1].tolist()
+        key_names = [names[i] for i in inverse[a0:a1].tolist()]
+        time0, time1 = run.time_spans[local].tolist()
+        return Key(
+            float(self.times[j]),
+            dict(zip(key_names, si)),
+            Span(path, int(run.starts[local]), int(run.ends[local])),
+            Span(path, time0, time1),
+            {name: Span(path, start, end) for name, (start, end) in zip(key_names, spans)},
+        )
+
+    def _all(self) -> list[Key]:
+        if self._list is None:
+            self._list = [self._build(j) for j in range(len(self.kept))]
+        return self._list
+
+    def __getitem__(self, index):
+        if self._list is not None or isinstance(index, slice):
+            return self._all()[index]
+        if index < 0:
+            index += len(self.kept)
+        if not 0 <= index < len(self.kept):
+            raise IndexError("key index out of range")
+        return self._build(index)
+
+    def __iter__(self):
+        return iter(self._all())
+
+    def __eq__(self, other) -> bool:
+        if isinstance(other, (KeyList, list)):
+            return list(self) == list(other)
+        return NotImplemented
+
+    __hash__ = None
+
+    def __repr__(self) -> str:
+        return f"KeyList({self._all()!r})"
+
+    def __reduce__(self):
+        return list, (self._all(),)

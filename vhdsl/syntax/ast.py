@@ -607,9 +607,89 @@ MotionItem = Union[DurationDecl, LoopDecl, InterpolateDecl, KeyDecl, RateDecl, C
 
 
 class MotionDecl(Node):
+    """``motion NAME of SKELETON { items }``.
+
+    A motion the parser read may hold its simple keys compactly: its items are then
+    kept with each run of consecutive simple keys as one
+    :class:`~vhdsl.syntax.keys.KeyRun` (numpy columns, no node per key), and ``items``
+    is built from them when it is first read — the KeyDecl nodes exactly as the token
+    parse builds them, spans included. The stages that read many keys (the semantic
+    check, the formatter) take the runs through :func:`motion_items` instead and never
+    build those nodes. Once ``items`` is built, or assigned, it is the only truth."""
+
     name: Ident
     skeleton: Ident
     items: list[MotionItem]
+
+    @classmethod
+    def with_key_runs(cls, span: Span, name: Ident, skeleton: Ident, items: list) -> "MotionDecl":
+        """A trusted node (no validation, as the parser's) whose ``items`` (nodes and
+        KeyRuns, in order) are expanded on first use."""
+        node = object.__new__(cls)
+        _set(node, "__dict__", {"span": span, "name": name, "skeleton": skeleton})
+        _set(node, "__pydantic_fields_set__", {"span", "name", "skeleton", "items"})
+        _set(node, "__pydantic_extra__", None)
+        _set(node, "__pydantic_private__", {_RUNS: items})
+        return node
+
+    def __getattr__(self, name: str):
+        if name == "items":
+            return _expand_items(self)
+        return super().__getattr__(name)
+
+    def __repr_args__(self):
+        _ = self.items  # the fields as they are read
+        return super().__repr_args__()
+
+    def model_dump(self, **options):
+        _ = self.items
+        return super().model_dump(**options)
+
+    def model_dump_json(self, **options):
+        _ = self.items
+        return super().model_dump_json(**options)
+
+
+_RUNS = "key_runs"
+_set = object.__setattr__
+
+
+def motion_items(decl: MotionDecl) -> list:
+    """``decl``'s items with each run of simple keys still a
+    :class:`~vhdsl.syntax.keys.KeyRun` where the parser stored it so (the items
+    themselves otherwise): for the stages that read the keys' columns. Do not change
+    the list."""
+    found = decl.__dict__.get("items")
+    if found is not None:
+        return found
+    return object.__getattribute__(decl, "__pydantic_private__")[_RUNS]
+
+
+def node_dict(node: Node) -> dict:
+    """``node.__dict__`` (its fields by name), for walkers that read it directly: a
+    MotionDecl's stored key runs are built into its ``items`` first."""
+    values = node.__dict__
+    if type(node) is MotionDecl and "items" not in values:
+        _expand_items(node)
+    return values
+
+
+def _expand_items(decl: MotionDecl) -> list:
+    """Build ``decl.items`` from its stored runs (once): each run's KeyDecls in place."""
+    private = object.__getattribute__(decl, "__pydantic_private__")
+    if not private or _RUNS not in private:
+        raise AttributeError(f"{type(decl).__name__!r} object has no attribute 'items'")
+    from vhdsl.syntax.keys import KeyRun
+
+    items: list = []
+    for item in private[_RUNS]:
+        if type(item) is KeyRun:
+            items += item.keys()
+        else:
+            items.append(item)
+    decl.__dict__["items"] = items
+    del private[_RUNS]
+    return items
 
 
 class Module(Node):

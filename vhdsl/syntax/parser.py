@@ -14,8 +14,6 @@ Raw lark failures are turned into VH0xx diagnostics by :mod:`.errors`;
 from __future__ import annotations
 
 import gc
-import re
-import sys
 import threading
 from contextlib import contextmanager
 
@@ -27,6 +25,7 @@ from vhdsl.source import SourceFile, Span
 from vhdsl.syntax import ast
 from vhdsl.syntax.driver import FastParser
 from vhdsl.syntax.frames import read_frame_table
+from vhdsl.syntax.keys import _new_key_decl, _new_quantity, KeyRun, read_key, read_run  # noqa: F401 - the makers for tests
 from vhdsl.syntax.grammar import grammar_text
 from vhdsl.syntax.joints import read_joint
 from vhdsl.syntax.lexer import VhLexer
@@ -245,9 +244,9 @@ class _Builder:
     # -- motions
     def motion_decl(self, meta, children):
         name, skeleton, *items = children
-        return _make(ast.MotionDecl, 
-            span=meta, name=self._ident(name), skeleton=self._ident(skeleton), items=items
-        )
+        if any(type(item) is KeyRun for item in items):
+            return ast.MotionDecl.with_key_runs(meta, self._ident(name), self._ident(skeleton), items)
+        return _make(ast.MotionDecl, span=meta, name=self._ident(name), skeleton=self._ident(skeleton), items=items)
 
     def duration_decl(self, meta, children):
         return _make(ast.DurationDecl, span=meta, value=children[0])
@@ -524,75 +523,20 @@ def lark_parser() -> Lark:
 
 
 # ---------------------------------------------------------------------- the key
-# Keyed motions are the bulk of big files, and nearly every key is
-# `key TIME { joint.dof = [-]NUMBER [UNIT]; ... }`, on one line or (as `vhc fmt` lays
-# out a long key) over several, with comments anywhere between its tokens. That form is
-# read here by a few regex matches (the head, then one per assignment) and built into
-# exactly the nodes and spans the rules key_decl, assignment, dof_ref, quantity and neg
-# build (tests/syntax/test_fast_path.py compares the two on generated keys). Anything
-# else (an expression, a sign other than one `-`, a missing separator) does not match,
-# and the key is parsed token by token. Offsets are byte offsets (a file that is not
-# ASCII reaches the fast loop as its bytes read as Latin-1: see parse_source).
-#
-# The gap between two tokens is the lexer's (white space, `//` and `/* */` comments),
-# written so that a failing match cannot backtrack through it in more than one way: a
-# line comment runs to its line's end, a block comment is the unrolled
-# `/* ... */` (the shortest, as the lexer's), and an optional unit is followed by its
-# own gap rather than sharing one with what comes next.
-_NUM = r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
-_UNIT = r"(?:(?:cycle|deg|rad|cm|mm|ms|kg|Hz|BM|in|m|s|H)(?![A-Za-z0-9_])|%)"
-_GAP = r"(?:[ \t\r\n\f\ufeff]|//[^\r\n]*(?![^\r\n])|/\*[^*]*\*+(?:[^/*][^*]*\*+)*/)*"
-_KEY_HEAD = re.compile(rf"key(?![A-Za-z0-9_]){_GAP}(?P<number>{_NUM}){_GAP}(?:(?P<unit>{_UNIT}){_GAP})?\{{{_GAP}")
-_ASSIGNMENT = re.compile(
-    rf"(?P<name>[A-Za-z_][A-Za-z0-9_]*){_GAP}\.{_GAP}(?P<axis>[rt][xyz])(?![A-Za-z0-9_]){_GAP}={_GAP}"
-    rf"(?P<minus>-{_GAP})?(?P<number>{_NUM}){_GAP}(?:(?P<unit>{_UNIT}){_GAP})?(?:(?P<sep>[;,]){_GAP})?"
-)
+# Keys are read by .keys: a run of consecutive simple keys becomes one KeyRun (columns,
+# no node per key), which the motion's items hold until something walks its keys.
 
 
 def _read_key(text: str, position: int):
-    """The KeyDecl of the key at ``position`` and where it ends, or None to leave it
-    to the token-by-token parse."""
-    head = _KEY_HEAD.match(text, position)
-    if head is None:
-        return None
-    path = _builder.source.path
-    # Offsets from `regs` (every group's span in one tuple) and strings by slicing:
-    # this runs once per key and assignment of a big motion, so it avoids a call per group.
-    (_, at), (time0, time1), (unit0, unit1) = head.regs
-    assignments = []
-    depths = _builder.depths
-    match = _ASSIGNMENT.match
-    while text[at : at + 1] != "}":
-        item = match(text, at)
-        if item is None:
-            return None
-        (_, at), (name0, name1), (_, axis1), (minus0, minus1), (number0, number1), (vunit0, vunit1), (sep0, _) = item.regs
-        stop = vunit1 if vunit0 >= 0 else number1
-        value = _new_quantity(_new_span(Span, (path, number0, stop)), float(text[number0:number1]), _UNITS[text[vunit0:vunit1]] if vunit0 >= 0 else None)
-        if minus0 >= 0:
-            value = _new_neg(_new_span(Span, (path, minus0, stop)), value)
-            depths[id(value)] = 2
-        joint = _new_ident(_new_span(Span, (path, name0, name1)), _intern(text[name0:name1]))
-        target = _new_dof_ref(_new_span(Span, (path, name0, axis1)), joint, _AXES[text[axis1 - 2 : axis1]])
-        assignments.append(_new_assignment(_new_span(Span, (path, name0, stop)), target, value))
-        if sep0 < 0 and text[at : at + 1] != "}":
-            return None  # two assignments need a separator between them
-    stop = unit1 if unit0 >= 0 else time1
-    time = _new_quantity(_new_span(Span, (path, time0, stop)), float(text[time0:time1]), _UNITS[text[unit0:unit1]] if unit0 >= 0 else None)
-    return _new_key_decl(_new_span(Span, (path, position, at + 1)), time, assignments), at + 1
+    """The KeyDecl of the simple key at ``position`` and where it ends, or None to
+    leave it to the token-by-token parse."""
+    return read_key(text, position, _builder.source.path, _builder.depths)
 
 
-# The words a key's units and axes can be, each kept once (a big motion would
-# otherwise hold a copy of `deg` per key).
-_UNITS = {unit: unit for unit in ("cycle", "deg", "rad", "cm", "mm", "ms", "kg", "Hz", "BM", "in", "m", "s", "H", "%")}
-_AXES = {axis: axis for axis in ("rx", "ry", "rz", "tx", "ty", "tz")}
-_intern = sys.intern
-_new_quantity = _maker(ast.Quantity)
-_new_neg = _maker(ast.Neg)
-_new_ident = _maker(ast.Ident)
-_new_dof_ref = _maker(ast.DofRef)
-_new_assignment = _maker(ast.Assignment)
-_new_key_decl = _maker(ast.KeyDecl)
+def _read_run(text: str, position: int):
+    """The KeyRun of the simple keys from ``position`` on and where it ends, or None
+    (the key there is parsed token by token)."""
+    return read_run(text, position, _builder.source.path)
 
 
 def _read_joint(text: str, position: int):
@@ -600,7 +544,7 @@ def _read_joint(text: str, position: int):
     return read_joint(text, position, _builder.source.path)
 
 
-_SHORTCUTS = {"KEY": ("key_decl", _read_key), "JOINT": ("joint_decl", _read_joint)}
+_SHORTCUTS = {"KEY": ("key_decl", _read_run), "JOINT": ("joint_decl", _read_joint)}
 
 _fast: FastParser | None = None
 
