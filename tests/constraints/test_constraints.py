@@ -241,6 +241,19 @@ def test_lint_finds_a_bspline_overshoot_between_keys(tmp_path):
     assert not [d for d in diagnostics if d.code == "VH422"]
 
 
+def test_a_solved_motion_is_inside_its_limits_at_any_time():
+    """Why VH422 does not sample a constrained motion: between the solver's grid frames
+    too, at times of no grid, its values are inside the limits (clipped, and the
+    finishing IK steps stay on them)."""
+    model = vhdsl.load(ROOT / "examples" / "walk_retargeted.vh")
+    motion = model.motion("walk_retargeted")
+    assert hasattr(motion, "displacement")
+    times = np.sort(np.random.default_rng(7).uniform(0.0, motion.duration, 1500))
+    values = motion.values_at(times)
+    limits = motion.skeleton.dof_limits
+    assert (values >= limits[:, 0]).all() and (values <= limits[:, 1]).all()
+
+
 def test_the_retargeted_walk_keeps_its_toes_out_of_the_floor_at_1_5_m():
     model = vhdsl.load(ROOT / "examples" / "walk_retargeted.vh", params={"height": 1.5})
     skeleton = model.skeleton()
