@@ -48,7 +48,13 @@ import numpy as np
 from vhdsl.ir.mass import centre_of_mass
 from vhdsl.ir.rotations import table_sincos
 
-DEFAULT_CHUNK = 4096  # frames: a joint's rows and its parent's (2 × 12 × 32 KiB) stay in L2
+# Frames per chunk, measured on the humanoid (benchmarks/fk.py): at 4,096 the ~300
+# numpy calls per chunk were a tenth of the time, and 8,192 is ~3 % faster although a
+# joint's rows and its parent's (2 × 12 × 64 KiB) then spill L2 to L3. layout="C"
+# reuses one scratch block per chunk, which it then transposes: 4,080 (30 transposition
+# blocks) is as fast as any there and keeps the block small.
+DEFAULT_CHUNK = 8192
+C_CHUNK = 4080
 LAYOUTS = ("frames-last", "C")  # how ForwardResult's arrays are stored (see forward)
 TRANSPOSE_BLOCK = 136  # frames per block of layout="C"'s two-pass transposition
 TRIG_BLOCK = 32768  # angles per sin/cos call: its 7 arrays (1.8 MiB) stay near L2
@@ -129,7 +135,7 @@ class KinematicPlan:
             if qdot.shape != q.shape:
                 raise ValueError(f"qdot must have the shape of q {q.shape}, not {qdot.shape}")
         J = self.n_joints
-        size = max(1, min(n, int(chunk or DEFAULT_CHUNK)))
+        size = max(1, min(n, int(chunk or (C_CHUNK if layout == "C" else DEFAULT_CHUNK))))
         # One workspace for all chunks: a fresh temporary per operation would cost a
         # page fault per 4 KiB on every call, more than the arithmetic itself.
         work = _Workspace(size, self.n_dofs, len(self.rotation_dofs), with_velocity)
