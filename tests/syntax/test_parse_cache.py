@@ -87,6 +87,19 @@ def test_syntax_errors_and_text_in_memory_are_not_stored(folder, tmp_path):
     assert entries(folder) == []
 
 
+def test_a_big_file_is_parsed_not_cached(folder, tmp_path):
+    """Reading a big file's pickled AST back is slower than parsing it: past
+    cache.MAX_BYTES a file is parsed every time and never written to the cache."""
+    big = tmp_path / "big.vh"
+    joints = "".join(f"  joint j{i} of root {{ at (0, 0.001, 0) m; dof rx }}\n" for i in range(cache.MAX_BYTES // 40))
+    big.write_text("skeleton S {\n  joint root root { dof rx }\n" + joints + "}\n")
+    assert big.stat().st_size > cache.MAX_BYTES
+    module, problems = cache.parse(SourceFile.read(big))
+    assert module is not None and not problems and entries(folder) == []
+    small = ROOT / "stdlib" / "humanoid.vh"
+    assert cache.parse(SourceFile.read(small))[0] is not None and len(entries(folder)) == 1
+
+
 def test_turned_off_or_unwritable(monkeypatch, tmp_path):
     source = SourceFile.read(ROOT / "examples" / "walk.vh")
     fresh, _ = parse_source(source)

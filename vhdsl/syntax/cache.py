@@ -15,7 +15,7 @@ pure function of (path, text), so a hit is exactly what a fresh parse would give
 (``tests/syntax/test_parse_cache.py`` checks that it is equal, spans included).
 
 **What is cached.** Only successful parses of files read from disk (the loader's
-`use`d modules and the file being checked); text given in memory (the language
+`use`d modules and the file being checked) of at most :data:`MAX_BYTES`; text given in memory (the language
 server's open buffer, standard input) is never written, so an editor does not fill
 the cache with every keystroke. A syntax error is not cached: it is parsed again
 and worded by the parser.
@@ -47,6 +47,14 @@ FORMAT = 1
 
 #: The most files kept; a write that finds more removes the oldest quarter.
 MAX_ENTRIES = 2000
+
+#: Files bigger than this (bytes) are parsed, never cached. Reading a pickled AST back
+#: costs pydantic's ``__setstate__`` per node: about 0.5 MB/s, against about 2 MB/s for
+#: the parse, so the cache pays only for what a small file's check spends on importing
+#: lark and loading its tables (~0.1 s), and a big file's entry would be slower to read
+#: than the parse and slow to write (a 5 MB skeleton file: 7.5 s to write, 360 MB more
+#: memory, 10 s to read back, against a 2.2 s parse).
+MAX_BYTES = 64_000
 
 _fingerprint: bytes | None = None
 
@@ -99,7 +107,7 @@ def parse(source):
         folder = cache_dir()  # Path.home() raises when there is no home to find
     except Exception:
         folder = None
-    if folder is None:
+    if folder is None or len(source.data) > MAX_BYTES:
         return _parse(source)
     try:
         k = key(source.path, source.data)
