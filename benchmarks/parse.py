@@ -6,6 +6,8 @@ machine may be shared) for
 * structural .vh text (skeletons and keyed motions, formatted as `vhc fmt` would,
   with comments) parsed to the AST, beside plain lark LALR (its own contextual lexer,
   building a parse tree) on the same text and grammar: a reference in the same run;
+* skeletons only, in the shape of ``benchmarks/scale.py``'s structural input (issue 14's
+  50 MB file: joints with limits, segments, sites), beside plain lark on that text too;
 * a motion of 20,000 key blocks (the shape of big files);
 * the dense form (a 120 Hz frame table, 37 channels) parsed to the AST;
 * the same dense table parsed by plain lark LALR as ordinary tokens (a reference in
@@ -67,6 +69,19 @@ def structural_text(joints: int = 400, keys: int = 2000) -> str:
                                 x=10 * math.sin(k), y=10 * math.cos(k), z=5 * math.sin(0.3 * k)))
     parts.append("}\n")
     return "".join(parts)
+
+
+def skeleton_text(size: int = 300_000) -> str:
+    """About ``size`` bytes of skeletons written as benchmarks/scale.py writes its
+    structural input (chains of joints, each with limits and a segment with a site)."""
+    import io
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from scale import write_structural
+
+    out = io.StringIO()
+    write_structural(out, size / 50_000_000)
+    return out.getvalue()
 
 
 KEY_BLOCKS = 20_000
@@ -135,6 +150,16 @@ def main() -> None:
     show("  plain lark LALR, same text", reference, f"(reference; ours / lark: {ours[0] / reference[0]:.2f}x wall, {ours[1] / reference[1]:.2f}x CPU)")
     table.append(("structural text -> AST", "≥ 1.5 MB/s (≈ 1.65× plain lark)", f"plain lark LALR {reference[1]:.2f} MB/s", ours[1], ours[1] / reference[1], ours[1] >= 1.5))
 
+    skeletons = skeleton_text()
+    size = len(skeletons.encode())
+    module, problems = parse_source(SourceFile("skeletons.vh", skeletons))
+    assert module is not None and not problems, problems
+    read = rate(lambda: parse_source(SourceFile("j.vh", skeletons)), size)
+    show("skeletons only -> AST", read, f"({size / 1e6:.2f} MB: scale.py's structural shape)")
+    plain_skeletons = rate(lambda: plain.parse(skeletons), size, 3)
+    show("  plain lark LALR, same text", plain_skeletons, f"(reference; ours / lark: {read[1] / plain_skeletons[1]:.2f}x CPU)")
+    table.append(("skeletons only -> AST", "none of its own (issue 14: 50 MB checked < 60 s)", f"plain lark LALR {plain_skeletons[1]:.2f} MB/s", read[1], read[1] / plain_skeletons[1], None))
+
     keys = keyed_text()
     size = len(keys.encode())
     module, problems = parse_source(SourceFile("keys.vh", keys))
@@ -171,7 +196,7 @@ def main() -> None:
     print(f"\n| measure (CPU time, load {load}) | goal | anchor, same run | figure MB/s | ratio to anchor | holds |")
     print("|---|---|---|---:|---:|---|")
     for name, goal, anchor, figure, ratio, holds in table:
-        print(f"| {name} | {goal} | {anchor} | {figure:.2f} | {ratio:.2f}× | {'yes' if holds else 'no'} |")
+        print(f"| {name} | {goal} | {anchor} | {figure:.2f} | {ratio:.2f}× | {'—' if holds is None else 'yes' if holds else 'no'} |")
 
 
 if __name__ == "__main__":
