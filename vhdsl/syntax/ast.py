@@ -12,6 +12,7 @@ resolved. :mod:`vhdsl.semantic` turns it into a checked model in SI units.
 from __future__ import annotations
 
 import sys
+import threading
 from typing import Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -662,7 +663,9 @@ def motion_items(decl: MotionDecl) -> list:
     found = decl.__dict__.get("items")
     if found is not None:
         return found
-    return object.__getattribute__(decl, "__pydantic_private__")[_RUNS]
+    runs = (object.__getattribute__(decl, "__pydantic_private__") or {}).get(_RUNS)
+    # None: another thread built ``items`` between the two reads (it sets them first).
+    return runs if runs is not None else decl.__dict__["items"]
 
 
 def node_dict(node: Node) -> dict:
@@ -674,21 +677,32 @@ def node_dict(node: Node) -> dict:
     return values
 
 
-def _expand_items(decl: MotionDecl) -> list:
-    """Build ``decl.items`` from its stored runs (once): each run's KeyDecls in place."""
-    private = object.__getattribute__(decl, "__pydantic_private__")
-    if not private or _RUNS not in private:
-        raise AttributeError(f"{type(decl).__name__!r} object has no attribute 'items'")
-    from vhdsl.syntax.keys import KeyRun
+_EXPANDING = threading.Lock()
+"""Held while a MotionDecl's items are built: the language server reads one AST from
+several threads (the analysis, the outline, a hover), and two threads building the
+same motion's items at once would each delete its runs (a KeyError in the second)."""
 
-    items: list = []
-    for item in private[_RUNS]:
-        if type(item) is KeyRun:
-            items += item.keys()
-        else:
-            items.append(item)
-    decl.__dict__["items"] = items
-    del private[_RUNS]
+
+def _expand_items(decl: MotionDecl) -> list:
+    """Build ``decl.items`` from its stored runs (once, in whichever thread reads them
+    first; the others wait and read the same list): each run's KeyDecls in place."""
+    with _EXPANDING:
+        found = decl.__dict__.get("items")
+        if found is not None:
+            return found  # built by another thread while this one waited
+        private = object.__getattribute__(decl, "__pydantic_private__")
+        if not private or _RUNS not in private:
+            raise AttributeError(f"{type(decl).__name__!r} object has no attribute 'items'")
+        from vhdsl.syntax.keys import KeyRun
+
+        items: list = []
+        for item in private[_RUNS]:
+            if type(item) is KeyRun:
+                items += item.keys()
+            else:
+                items.append(item)
+        decl.__dict__["items"] = items  # before the runs go: see motion_items
+        del private[_RUNS]
     return items
 
 
