@@ -47,6 +47,8 @@ _ASSIGNMENT = re.compile(
     rf"(?P<minus>-{_GAP})?(?P<number>{_NUM}){_GAP}(?:(?P<unit>{_UNIT}){_GAP})?(?:(?P<sep>[;,]){_GAP})?"
 )
 _GAP_RE = re.compile(_GAP)
+# A key's head and, when it has one, its first assignment (the groups of _ASSIGNMENT).
+_KEY_FIRST = re.compile(_KEY_HEAD.pattern + rf"(?:{_ASSIGNMENT.pattern})?".replace("(?P<number>", "(?P<value>", 1).replace("(?P<unit>", "(?P<value_unit>", 1))
 
 #: The units a key's numbers may carry, in the order of their ids in a run's columns
 #: (-1: no unit).
@@ -117,11 +119,13 @@ class KeyRun:
       ``}``);
     * ``times`` (K,) float64: each key's time as written; ``time_units`` (K,) int8:
       its unit's index in :data:`UNIT_NAMES`, -1 for none; ``time_spans`` (K, 2)
-      int64: the time's span (its number and unit);
+      int64: the time's span (its number and unit); ``time_numbers`` (K,) int64: where
+      the time's number ends (it starts the span);
     * ``first`` (K + 1,) int64: key ``k``'s assignments are ``first[k]:first[k + 1]``;
     * ``joints`` (A,) int32: the joint's index in ``names`` (a tuple of the names);
       ``axes`` (A,) int8: the axis' index in :data:`AXIS_NAMES`; ``spans`` (A, 2)
       int64: the assignment's span (from the joint's name to the value's end);
+      ``numbers`` (A, 2) int64: the span of the value's number (after any `-`);
     * ``values`` (A,) float64: the number as written, negated when written with a
       `-` (the value the Neg node evaluates to before units); ``units`` (A,) int8.
 
@@ -129,7 +133,7 @@ class KeyRun:
     gives key ``k`` exactly as the token parse would (:meth:`key`). Immutable once read.
     """
 
-    __slots__ = ("path", "text", "base", "starts", "ends", "times", "time_units", "time_spans", "first", "joints", "axes", "values", "units", "spans", "names")
+    __slots__ = ("path", "text", "base", "starts", "ends", "times", "time_units", "time_spans", "time_numbers", "first", "joints", "axes", "values", "units", "spans", "numbers", "names")
 
     def __len__(self) -> int:
         return len(self.starts)
@@ -161,40 +165,48 @@ def read_run(text: str, position: int, path: str):
     key ends; None when the key at ``position`` is not simple (the token parse reads
     it). The run stops before the first key that is not simple (or at whatever is not
     a key): the parse goes on from there."""
-    head_match, assignment_match, gap_match = _KEY_HEAD.match, _ASSIGNMENT.match, _GAP_RE.match
+    # One match for a key's head and its first assignment, one more per further
+    # assignment; offsets from `regs` and strings by slicing (this runs once per key).
+    first_match, assignment_match, gap_match = _KEY_FIRST.match, _ASSIGNMENT.match, _GAP_RE.match
     unit_id, axis_id = _UNIT_ID, _AXIS_ID
     names: dict[str, int] = {}
-    starts, ends, times, time_units, time_spans, first = [], [], [], [], [], [0]
-    joints, axes, values, units, spans = [], [], [], [], []
+    starts, ends, times, time_units, time_spans, time_numbers, first = [], [], [], [], [], [], [0]
+    joints, axes, values, units, spans, numbers = [], [], [], [], [], []
     at = position
     end = None
     while True:
-        head = head_match(text, at)
+        head = first_match(text, at)
         if head is None:
             break
-        (start, at), (time0, time1), (unit0, unit1) = head.regs
-        key_joints, key_axes, key_values, key_units, key_spans = [], [], [], [], []
-        simple = True
-        while text[at : at + 1] != "}":
-            item = assignment_match(text, at)
+        regs = head.regs
+        (start, at), (time0, time1), (unit0, unit1) = regs[:3]
+        item = regs[3:] if regs[3][0] >= 0 else None
+        count = len(joints)
+        while item is not None or text[at : at + 1] != "}":
             if item is None:
-                simple = False
-                break
-            (_, at), (name0, name1), (_, axis1), (minus0, _), (number0, number1), (vunit0, vunit1), (sep0, _) = item.regs
+                found = assignment_match(text, at)
+                if found is None:
+                    break
+                item = found.regs
+                at = item[0][1]
+                item = item[1:]
+            (name0, name1), (_, axis1), (minus0, _), (number0, number1), (vunit0, vunit1), (sep0, _) = item
+            item = None
             name = text[name0:name1]
             joint = names.get(name)
             if joint is None:
                 joint = names[name] = len(names)
-            key_joints.append(joint)
-            key_axes.append(axis_id[text[axis1 - 2 : axis1]])
+            joints.append(joint)
+            axes.append(axis_id[text[axis1 - 2 : axis1]])
             number = float(text[number0:number1])
-            key_values.append(-number if minus0 >= 0 else number)
-            key_units.append(unit_id[text[vunit0:vunit1]])
-            key_spans += (name0, vunit1 if vunit0 >= 0 else number1)
+            values.append(-number if minus0 >= 0 else number)
+            units.append(unit_id[text[vunit0:vunit1]])
+            spans += (name0, vunit1 if vunit0 >= 0 else number1)
+            numbers += (number0, number1)
             if sep0 < 0 and text[at : at + 1] != "}":
-                simple = False
-                break
-        if not simple:
+                break  # two assignments need a separator between them
+        if text[at : at + 1] != "}":  # not a simple key: the run ends before it
+            del joints[count:], axes[count:], values[count:], units[count:], spans[2 * count :], numbers[2 * count :]
             break
         at += 1
         starts.append(start)
@@ -202,11 +214,7 @@ def read_run(text: str, position: int, path: str):
         times.append(float(text[time0:time1]))
         time_units.append(unit_id[text[unit0:unit1]])
         time_spans += (time0, unit1 if unit0 >= 0 else time1)
-        joints += key_joints
-        axes += key_axes
-        values += key_values
-        units += key_units
-        spans += key_spans
+        time_numbers.append(time1)
         first.append(len(joints))
         end = at
         at = gap_match(text, at).end()
@@ -217,7 +225,9 @@ def read_run(text: str, position: int, path: str):
     run.starts = np.array(starts, dtype=np.int64)
     run.ends = np.array(ends, dtype=np.int64)
     run.time_spans = np.array(time_spans, dtype=np.int64).reshape(-1, 2)
+    run.time_numbers = np.array(time_numbers, dtype=np.int64)
     run.spans = np.array(spans, dtype=np.int64).reshape(-1, 2)
+    run.numbers = np.array(numbers, dtype=np.int64).reshape(-1, 2)
     run.times = np.array(times, dtype=np.float64)
     run.time_units = np.array(time_units, dtype=np.int8)
     run.first = np.array(first, dtype=np.int64)
