@@ -193,3 +193,61 @@ def test_every_repository_file_checks_the_same_with_and_without_runs(monkeypatch
                     assert list(expected_program.motions[name].keys) == list(motion.keys), (path, name)
                     compared += 1
     assert compared > 5
+
+
+def lowered_and_linted(text: str, path: str, plain: bool = False):
+    """The lowered motion (key times, tracks with their spans, samples) and the lint
+    findings of ``text``; ``plain``: the checked keys handed to the IR as a plain list
+    (the IR's per-key path, as before keys had columns)."""
+    import numpy as np
+
+    from vhdsl.ir.model import lower_program
+    from vhdsl.rules.config import Config
+    from vhdsl.rules.runner import lint_file
+
+    program, diagnostics, _ = analyze_text(text, path)
+    assert program is not None, diagnostics
+    if plain:
+        program.motions["m"].keys = list(program.motions["m"].keys)
+    motion = lower_program(program).motion("m")
+    tracks = [(t.dofs.tolist(), t.times.tolist(), t.values.tolist(), tuple(t.spans)) for t in motion.tracks]
+    slerp = [(j.times.tolist(), j.angles.tolist(), tuple(j.spans)) for j in motion.slerp_joints]
+    samples = motion.sample(np.linspace(-0.5, motion.duration + 0.5, 97)).values.tolist()
+    found, _ = lint_file(path, Config(), text=text)
+    findings = [(d.code, d.message, d.span and (d.span.start, d.span.end), [(label.span.start, label.span.end) for label in d.labels]) for d in found]
+    return type(motion.keys).__name__, motion.key_times().tolist(), [(k.time, k.values, k.span[1:], {n: s[1:] for n, s in k.spans.items()}) for k in motion.keys], tracks, slerp, samples, findings
+
+
+@pytest.mark.parametrize("interpolation", ["linear", "step", "slerp", "bspline"])
+@pytest.mark.parametrize("loop", [False, True])
+def test_runs_lower_and_lint_as_the_per_key_path(interpolation, loop, monkeypatch):
+    """The IR's tracks, key times, spans and samples, and every lint finding (VH421's
+    fast turns included), from a run's columns and from the per-key path."""
+    rng = random.Random(hash((interpolation, loop)) % 1000)
+    text = generated_motion(rng, 60, mistakes=0.0).replace("  interpolate linear\n", f"  interpolate {interpolation}\n" + ("  loop\n" if loop else ""))
+    text = text.replace("pelvis.rx = 10 deg", "pelvis.rx = 89 deg", 3)  # fast turns for VH421
+    with_runs = lowered_and_linted(text, "runs.vh")
+    per_key(monkeypatch)
+    without = lowered_and_linted(text, "keys.vh", plain=True)
+    assert with_runs[-1]  # the rules found something to say
+    assert (with_runs[0], without[0]) == ("KeyIRs", "tuple")  # columns, and nodes
+    for got, expected in zip(with_runs[1:], without[1:]):
+        assert str(got).replace("runs.vh", "t") == str(expected).replace("keys.vh", "t")
+
+
+@pytest.mark.parametrize("loop", [False, True])
+def test_angular_speed_samples_the_same_from_columns(loop):
+    """VH421's key samples from a KeyList's arrays equal those from its keys one by one."""
+    from types import SimpleNamespace
+
+    from vhdsl.rules.motion.angular_speed import _key_samples
+
+    text = generated_motion(random.Random(7), 80, mistakes=0.0)
+    program, diagnostics, _ = analyze_text(text.replace("  interpolate linear\n", "  interpolate linear\n" + ("  loop\n" if loop else "")), "t.vh")
+    motion = program.motions["m"]
+    column = {name: i for i, name in enumerate(motion.skeleton.dof_names)}
+    plain = SimpleNamespace(keys=list(motion.keys), loop=motion.loop, duration=motion.duration)
+    got, expected = _key_samples(motion, column), _key_samples(plain, column)
+    assert got[0].tolist() == expected[0].tolist() and got[1].tolist() == expected[1].tolist()
+    assert len(got[2]) == len(expected[2]) and [got[2][i] for i in range(len(got[2]))] == list(expected[2])
+    assert [list(g) for g in got[2][3:]] == expected[2][3:]

@@ -54,7 +54,7 @@ import numpy as np
 
 from vhdsl.ir import rotations as rot
 from vhdsl.ir import sampling
-from vhdsl.ir.motion import MotionIR, Track
+from vhdsl.ir.motion import KeyIRs, MotionIR, Track
 from vhdsl.source import Span
 
 GRID_RATE = 30.0  # Hz: keys where an operation is not exact on keys (the back ends' default rate)
@@ -124,9 +124,11 @@ def _leaf_spans(leaf: MotionIR, t: np.ndarray) -> list[Span]:
     t = sampling.motion_time(t, leaf.duration, leaf.loop)
     if leaf.keys is None or not leaf.keys:
         return [leaf.frames_span or leaf.span] * len(t)
-    times = np.array([k.time for k in leaf.keys])
+    keys = leaf.keys
+    columns = isinstance(keys, KeyIRs)  # keys as arrays: no KeyIR built for a time or span
+    times = keys.times if columns else np.array([k.time for k in keys])
     i = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 1)
-    return [leaf.keys[k].span for k in i.tolist()]
+    return [keys.span(k) if columns else keys[k].span for k in i.tolist()]
 
 
 def _trace(motion: MotionIR, t: np.ndarray):

@@ -31,9 +31,9 @@ orientation's angular velocity instead, so that a switch between equivalent angl
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -61,12 +61,80 @@ class KeyIR:
     spans: dict[str, Span]
 
 
+class KeyIRs(Sequence):
+    """A motion's keys (:class:`KeyIR`) over a semantic :class:`KeyList` of checked
+    keys, each built when asked for: a big motion's sampling reads its tracks'
+    arrays, never its keys one by one. ``times`` (K,) s, in key order."""
+
+    def __init__(self, keys):
+        self.source = keys
+        self.times = keys.times
+
+    def __len__(self) -> int:
+        return len(self.source)
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return tuple(self[i] for i in range(*index.indices(len(self))))
+        k = self.source[index]
+        return KeyIR(float(k.time), dict(k.values), k.span, dict(k.spans))
+
+    def __iter__(self):
+        for k in self.source:
+            yield KeyIR(float(k.time), dict(k.values), k.span, dict(k.spans))
+
+    def __eq__(self, other) -> bool:
+        if isinstance(other, (KeyIRs, tuple, list)):
+            return tuple(self) == tuple(other)
+        return NotImplemented
+
+    __hash__ = None
+
+    def span(self, index: int) -> Span:
+        return self.source.span(index)
+
+    def spans_at(self, times: np.ndarray, loop: bool, duration: float) -> "KeySpans":
+        """The span of the key at each time (None where no key is), the first key
+        at a (folded) time being the one kept."""
+        folded = sampling.fold_times(self.times, duration) if loop else self.times
+        unique, first = np.unique(folded, return_index=True)
+        times = np.asarray(times, dtype=float)
+        at = np.clip(np.searchsorted(unique, times), 0, max(len(unique) - 1, 0))
+        hit = unique[at] == times if len(unique) else np.zeros(len(times), dtype=bool)
+        return KeySpans(self, np.where(hit, first[at] if len(unique) else -1, -1))
+
+
+class KeySpans(Sequence):
+    """The source span of each key of a track (None where none is), from the keys'
+    indices ``index`` (-1: none), each span made when asked for."""
+
+    def __init__(self, keys: KeyIRs, index: np.ndarray):
+        self.keys, self.index = keys, index
+
+    def __len__(self) -> int:
+        return len(self.index)
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return tuple(self[j] for j in range(*i.indices(len(self))))
+        k = int(self.index[i])
+        return self.keys.span(k) if k >= 0 else None
+
+    def __eq__(self, other) -> bool:
+        if isinstance(other, (KeySpans, tuple, list)):
+            return tuple(self) == tuple(other)
+        return NotImplemented
+
+    __hash__ = None
+
+
 @dataclass(frozen=True)
 class Track:
     """Keys shared by several DOFs: ``dofs`` (m,) indices into the skeleton's DOFs,
     ``times`` (K,) increasing s (folded into [0, duration) for a loop), ``values``
     (K, m) SI, ``second`` (K, m) the spline's second derivatives (bspline only), and
-    ``spans`` (K,) the source of each key (a frame table's span for every row)."""
+    ``spans`` (K,) the source of each key (a frame table's span for every row; a
+    :class:`KeySpans` for keys lowered from columns)."""
 
     dofs: np.ndarray
     times: np.ndarray
@@ -117,7 +185,8 @@ class MotionSample:
 class MotionIR:
     """A motion ready to sample. ``skeleton`` the lowered skeleton it drives;
     ``duration`` s (> 0 except for a one-row frame table); ``loop``; ``interpolation``
-    "step" | "linear" | "slerp" | "bspline"; ``keys`` the keys (None for a frame
+    "step" | "linear" | "slerp" | "bspline"; ``keys`` the keys (a tuple of
+    :class:`KeyIR`, or :class:`KeyIRs` for keys checked as columns; None for a frame
     table, which keeps ``rate`` Hz and ``channels``); ``tracks`` / ``slerp_joints`` the
     lowered form that :meth:`sample` evaluates."""
 
@@ -129,7 +198,7 @@ class MotionIR:
     span: Span
     tracks: tuple[Track, ...]
     slerp_joints: tuple[SlerpJoint, ...]
-    keys: tuple[KeyIR, ...] | None = None
+    keys: tuple[KeyIR, ...] | KeyIRs | None = None
     rate: float | None = None
     channels: tuple[str, ...] | None = None
     frames_span: Span | None = None
@@ -144,6 +213,8 @@ class MotionIR:
 
     def key_times(self) -> np.ndarray:
         """The motion's own sample times: its key times, or a frame table's rows."""
+        if isinstance(self.keys, KeyIRs):
+            return np.unique(self.keys.times)
         if self.keys is not None:
             return np.array(sorted({k.time for k in self.keys}), dtype=float)
         n = int(round(self.duration * self.rate)) + 1
@@ -294,7 +365,13 @@ def lower_motion(motion: sem.Motion, skeleton: SkeletonIR) -> MotionIR:
     per_dof: dict[int, tuple[np.ndarray, np.ndarray]] = {}
     keys = None
     channels = None
-    if motion.keys is not None:
+    if motion.keys is not None and hasattr(motion.keys, "tracks"):
+        # Keys checked as columns (semantic.motion.KeyList): their tracks are arrays
+        # already, and each KeyIR is only built if something asks for it.
+        keys = KeyIRs(motion.keys)
+        for name, (times, values) in motion.keys.tracks().items():
+            per_dof[skeleton.dof_index(name)] = (times, values[:, None])
+    elif motion.keys is not None:
         keys = tuple(KeyIR(float(k.time), dict(k.values), k.span, dict(k.spans)) for k in motion.keys)
         collected: dict[int, tuple[list[float], list[float]]] = {}
         for key in motion.keys:
@@ -317,6 +394,8 @@ def lower_motion(motion: sem.Motion, skeleton: SkeletonIR) -> MotionIR:
         """The source of the key at each (folded) time: keys have distinct times."""
         if keys is None:
             return (motion.frames_span,) * len(times)
+        if isinstance(keys, KeyIRs):
+            return keys.spans_at(times, loop, duration)
         key_times = [k.time for k in keys]
         folded = sampling.fold_times(key_times, duration).tolist() if loop else key_times
         by_time: dict[float, Span] = {}

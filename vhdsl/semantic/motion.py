@@ -637,6 +637,46 @@ class KeyList(Sequence):
             {name: Span(path, start, end) for name, (start, end) in zip(key_names, spans)},
         )
 
+    def span(self, j: int) -> Span:
+        """Key ``j``'s span (without building the key)."""
+        found = self.built.get(j)
+        if found is not None:
+            return found.span
+        run, local = self.table.locate(int(self.kept[j]))
+        return Span(run.path, int(run.starts[local]), int(run.ends[local]))
+
+    def tracks(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """Per "joint.dof" that a key sets: (times (n,) s, values (n,) SI) of the keys
+        that set it, in key order — what the keys' ``values`` say, as arrays."""
+        table = self.table
+        position = np.full(table.count, -1, dtype=np.int64)
+        position[self.kept] = np.arange(len(self.kept))
+        slow = np.zeros(len(self.kept), dtype=bool)
+        slow[list(self.built)] = True
+        index: dict[str, int] = {}
+        keys, names, values = [], [], []
+        for offset, run in table.runs():
+            j = position[offset + np.repeat(np.arange(len(run)), np.diff(run.first))]
+            take = j >= 0
+            take[take] = ~slow[j[take]]
+            inverse, pair_names = table.pair_names[offset]
+            ids = np.array([index.setdefault(name, len(index)) for name in pair_names], dtype=np.int64)
+            keys.append(j[take])
+            names.append(ids[inverse[take]])
+            values.append(table.si[offset][take])
+        for j in sorted(self.built):
+            key_values = self.built[j].values
+            keys.append(np.full(len(key_values), j, dtype=np.int64))
+            names.append(np.array([index.setdefault(name, len(index)) for name in key_values], dtype=np.int64))
+            values.append(np.array(list(key_values.values()), dtype=float))
+        if not index:
+            return {}
+        keys, names, values = np.concatenate(keys), np.concatenate(names), np.concatenate(values)
+        order = np.lexsort((keys, names))
+        keys, names, values = keys[order], names[order], values[order]
+        bounds = np.searchsorted(names, np.arange(len(index) + 1))
+        return {name: (self.times[keys[bounds[i] : bounds[i + 1]]], values[bounds[i] : bounds[i + 1]]) for name, i in index.items()}
+
     def _all(self) -> list[Key]:
         if self._list is None:
             self._list = [self._build(j) for j in range(len(self.kept))]

@@ -105,13 +105,18 @@ def _key_samples(motion, column):
     """(times (N,), poses (N, D), anchor keys (N,)) at every key time, wrapping once
     for a loop; each DOF interpolated linearly between the keys that set it."""
     keys = motion.keys
-    times = sorted({k.time for k in keys})
-    tracks: dict[str, tuple[list[float], list[float]]] = {}
-    for key in keys:
-        for name, value in key.values.items():
-            t, v = tracks.setdefault(name, ([], []))
-            t.append(key.time)
-            v.append(value)
+    columns = hasattr(keys, "tracks")  # keys checked as columns: arrays, no key built
+    if columns:
+        times = np.unique(keys.times).tolist()
+        tracks = keys.tracks()
+    else:
+        times = sorted({k.time for k in keys})
+        tracks: dict[str, tuple[list[float], list[float]]] = {}
+        for key in keys:
+            for name, value in key.values.items():
+                t, v = tracks.setdefault(name, ([], []))
+                t.append(key.time)
+                v.append(value)
     grid = list(times)
     if motion.loop and motion.duration > 0 and len(times) > 0 and times[0] + motion.duration > times[-1] + 1e-12:
         grid.append(times[0] + motion.duration)
@@ -124,6 +129,8 @@ def _key_samples(motion, column):
         if len(grid) > len(times):
             values[-1] = values[0]  # the loop closes on the first key's pose
         q[:, column[name]] = values
+    if columns:
+        return grid_a, q, _Anchors(keys, len(grid) > len(times))
     by_time: dict[float, list] = {}
     for key in keys:
         by_time.setdefault(key.time, []).append(key)
@@ -131,6 +138,28 @@ def _key_samples(motion, column):
     if len(grid) > len(times):
         anchors.append(by_time[times[0]])
     return grid_a, q, anchors
+
+
+class _Anchors:
+    """The keys at each key time (in key order), as ``_key_samples`` lists them, for
+    keys checked as columns: a group's keys are built only when it is read."""
+
+    def __init__(self, keys, wrapped: bool):
+        self.keys = keys
+        self.order = np.argsort(keys.times, kind="stable")
+        ordered = keys.times[self.order]
+        unique = np.unique(ordered)
+        self.bounds = np.searchsorted(ordered, np.append(unique, np.inf))
+        self.size = len(unique) + (1 if wrapped else 0)
+
+    def __len__(self) -> int:
+        return self.size
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return (self[i] for i in range(*index.indices(self.size)))
+        group = index if index < len(self.bounds) - 1 else 0  # the wrap: the first time's keys
+        return [self.keys[int(j)] for j in self.order[self.bounds[group] : self.bounds[group + 1]]]
 
 
 def _where(motion, joint, index, anchors):
@@ -143,7 +172,7 @@ def _where(motion, joint, index, anchors):
         for name, span in key.spans.items():
             if name.startswith(prefix):
                 return span, [Label(key.time_span, "this key")]
-    later = [k for group in anchors[index:] for k in group]
+    later = (k for group in anchors[index:] for k in group)  # lazily: the first match ends it
     for key in later:
         for name, span in key.spans.items():
             if name.startswith(prefix):
