@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from vhdsl.syntax import ast
+from vhdsl.syntax.keys import KeyRun
 
 _NAMES: dict[type, tuple[str, ...]] = {}
 
@@ -53,6 +54,20 @@ def same_ast(a, b) -> bool:
         if isinstance(x, ast.Node):
             if type(x) is not type(y):
                 return False
+            if type(x) is ast.MotionDecl and "items" not in x.__dict__ and "items" not in y.__dict__:
+                # Runs of simple keys at the same places, of the same sizes, compare
+                # by their columns; any other layout of runs is compared node by node.
+                xs, ys = ast.motion_items(x), ast.motion_items(y)
+                if _runs_align(xs, ys):
+                    for i, j in zip(xs, ys):
+                        if type(i) is KeyRun:
+                            if not same_keys(i, j):
+                                return False
+                        else:
+                            push((i, j))
+                    push((x.name, y.name))
+                    push((x.skeleton, y.skeleton))
+                    continue
             dx, dy = ast.node_dict(x), ast.node_dict(y)
             for name in field_names(type(x)):
                 push((dx[name], dy[name]))
@@ -66,3 +81,34 @@ def same_ast(a, b) -> bool:
         elif isinstance(y, ast.Node) or isinstance(y, list) or x != y:
             return False
     return True
+
+
+def _runs_align(xs: list, ys: list) -> bool:
+    """Whether two motions' items hold runs of simple keys at the same places, of the
+    same sizes (a run against a run of another size is no verdict: the same keys may be
+    split otherwise, so the nodes decide)."""
+    if len(xs) != len(ys):
+        return False
+    for i, j in zip(xs, ys):
+        if (type(i) is KeyRun) != (type(j) is KeyRun) or (type(i) is KeyRun and len(i) != len(j)):
+            return False
+    return True
+
+
+def same_keys(a: KeyRun, b: KeyRun) -> bool:
+    """Whether two runs hold equal keys as ``==`` on their KeyDecl nodes defines it
+    (times, units, targets, signs and numbers; positions aside), from the columns."""
+    if len(a) != len(b) or len(a.values) != len(b.values):
+        return False
+    ids = {name: i for i, name in enumerate(a.names)}
+    joints = np.array([ids.get(name, -1) for name in b.names], dtype=np.int64)
+    return bool(
+        np.array_equal(a.first, b.first)
+        and np.array_equal(a.times, b.times)
+        and np.array_equal(a.time_units, b.time_units)
+        and np.array_equal(a.axes, b.axes)
+        and np.array_equal(a.units, b.units)
+        and np.array_equal(a.values, b.values)
+        and np.array_equal(np.signbit(a.values), np.signbit(b.values))
+        and np.array_equal(joints[b.joints] if len(b.joints) else b.joints, a.joints)
+    )

@@ -24,10 +24,13 @@ import bisect
 import re
 from dataclasses import dataclass
 
+import numpy as np
+
 from vhdsl.format.comments import COMMENT, SPACE, Comment, trivia
 from vhdsl.format.compare import child_nodes
 from vhdsl.source import SourceFile
 from vhdsl.syntax import ast
+from vhdsl.syntax.keys import AXIS_NAMES, UNIT_NAMES, KeyRun
 
 INDENT = 4
 """Spaces per block level."""
@@ -165,7 +168,7 @@ def _added_blank(kind: str, items, index: int) -> str | None:
         return None if isinstance(item, ast.UseDecl) and isinstance(items[index - 1], ast.UseDecl) else "before"
     if kind == "skeleton" and isinstance(item, (ast.JointDecl, ast.MirrorDecl)):
         return "before"
-    if kind == "motion" and isinstance(item, ast.KeyDecl) and not isinstance(items[index - 1], ast.KeyDecl):
+    if kind == "motion" and isinstance(item, _KEYS) and not isinstance(items[index - 1], _KEYS):
         return "before"
     if kind == "motion" and isinstance(item, _CONSTRAINTS) and not isinstance(items[index - 1], _CONSTRAINTS):
         return "before"
@@ -173,6 +176,7 @@ def _added_blank(kind: str, items, index: int) -> str | None:
 
 
 _CONSTRAINTS = (ast.PlantDecl, ast.PinDecl, ast.ReachDecl, ast.FloorDecl)
+_KEYS = (ast.KeyDecl, KeyRun)
 #: Statements whose grammar ends with their own ``}``: their span ends there (the
 #: printer's :meth:`_Printer.compound` and keys rely on it too).
 _BRACED = (ast.KeyDecl, ast.JointDecl, ast.SegmentDecl, ast.SkeletonDecl, ast.MotionDecl)
@@ -280,7 +284,7 @@ class _Printer:
             return self._ends[key]
         if isinstance(node, (ast.Quantity, ast.NameRef, ast.BinOp, ast.Neg)):
             end = self.extent(node)[1]
-        elif isinstance(node, _BRACED):
+        elif isinstance(node, _BRACED) or type(node) is KeyRun:
             end = node.span.end  # its own closing `}` ends it: nothing inside reaches past
         else:
             start, end = node.span.start, node.span.end
@@ -459,7 +463,10 @@ class _Printer:
     def print_MotionDecl(self, node: ast.MotionDecl, indent: int) -> Line:
         open_brace = self.find_code(b"{", node.skeleton.span.end)
         header = Line(indent, f"motion {node.name.value} of {node.skeleton.value} {{")
-        return self.compound(node, [header], open_brace, node.items, indent, "motion")
+        items = ast.motion_items(node)
+        if any(type(item) is KeyRun for item in items) and not self.runs_print_alone(items):
+            items = node.items  # every key as a node, laid out by the general code
+        return self.compound(node, [header], open_brace, items, indent, "motion")
 
     def print_AtDecl(self, node, indent):
         return self.simple(node, indent, f"at {self.target(node.target)}")
@@ -639,6 +646,68 @@ class _Printer:
         return "".join(" " + o for o in out)
 
     # ------------------------------------------------------------------ keys
+    def runs_print_alone(self, items) -> bool:
+        """Whether every run of simple keys among a motion's ``items`` can be printed
+        from its columns by :meth:`print_KeyRun`: no comment inside the run, each key
+        on one line with at least one assignment (so every key is a row of a key
+        table), and no key beside the run (whose table would take the run's rows in)."""
+        for index, item in enumerate(items):
+            if type(item) is not KeyRun:
+                continue
+            if any(isinstance(other, ast.KeyDecl) for other in items[max(index - 1, 0) : index] + items[index + 1 : index + 2]):
+                return False
+            start, end = item.base, item.base + len(item.text)
+            if self.open_comments(start, end) or (np.diff(item.first) == 0).any():
+                return False
+            breaks = self.breaks(start, end)
+            inside = np.searchsorted(item.starts, breaks, side="right") - 1
+            if (breaks < item.ends[inside]).any():
+                return False
+        return True
+
+    def breaks(self, start: int, end: int) -> np.ndarray:
+        """The offsets of the line breaks in ``[start, end)``."""
+        return np.flatnonzero(np.frombuffer(self.data, dtype=np.uint8, count=end - start, offset=start) == 10) + start
+
+    def print_KeyRun(self, run: KeyRun, indent: int) -> Line:
+        """A run of one-line keys (:meth:`runs_print_alone`) from its columns, as
+        :meth:`plan_key_tables` and :meth:`print_KeyDecl` lay out their nodes: a
+        table per block of keys on consecutive lines, a blank line where the user
+        left one."""
+        text, base = run.text, run.base
+        breaks = self.breaks(base, base + len(text))
+        gaps = np.searchsorted(breaks, run.starts[1:]) - np.searchsorted(breaks, run.ends[:-1])
+        units = [""] + [" " + unit for unit in UNIT_NAMES]
+        times = [
+            text[t0 - base : t1 - base] + units[u + 1]
+            for t0, t1, u in zip(run.time_spans[:, 0].tolist(), run.time_numbers.tolist(), run.time_units.tolist())
+        ]
+        targets = [f"{run.names[j]}.{AXIS_NAMES[x]} = " for j, x in zip(run.joints.tolist(), run.axes.tolist())]
+        signs = np.where(np.signbit(run.values), "-", "").tolist()
+        cells = [
+            target + sign + text[n0 - base : n1 - base] + units[u + 1]
+            for target, sign, n0, n1, u in zip(targets, signs, run.numbers[:, 0].tolist(), run.numbers[:, 1].tolist(), run.units.tolist())
+        ]
+        first = run.first.tolist()
+        tables = [0, *(np.flatnonzero(gaps >= 2) + 1).tolist(), len(run)]
+        line = None
+        for top, bottom in zip(tables[:-1], tables[1:]):
+            if top:
+                self.blank()
+            rows = [cells[first[k] : first[k + 1]] for k in range(top, bottom)]
+            for row in rows:
+                for i in range(len(row) - 1):
+                    row[i] += ";"
+            widths: dict[int, int] = {}
+            for row in rows:
+                for i, cell in enumerate(row[:-1]):
+                    widths[i] = max(widths.get(i, 0), len(cell))
+            time_width = max(len(times[k]) for k in range(top, bottom))
+            for k, row in zip(range(top, bottom), rows):
+                body = " ".join([cell.ljust(widths[i]) for i, cell in enumerate(row[:-1])] + row[-1:])
+                line = self.emit(Line(indent, f"key {times[k].ljust(time_width)} {{ {body} }}"))
+        return line
+
     def key_is_one_line(self, node: ast.KeyDecl) -> bool:
         open_brace = self.find_code(b"{", self.end_of(node.time))
         return bool(node.assignments) and not self.line_break(open_brace, node.span.end)
