@@ -295,14 +295,18 @@ def test_hanim_motion_comes_back_as_a_dense_motion(tmp_path):
     """vhc's own `--animation hanim-motion` output of every example and fixture motion
     (XML and classic): one dense motion at 1 / frameDuration whose every frame puts the
     joints where vhc's FK of the original does (to the file's 6 decimals: ≤ 1e-6·H), and
-    a free joint's columns are the file's own numbers, character for character."""
+    a free joint's columns are the file's own numbers, character for character. The
+    limits come back, except for a joint the original's own frames take outside them
+    (a slerp between in-limit keys can leave the box: the fixture `swing`'s l_shoulder,
+    ~12° at 2.175 s), whose limits the importer may drop, saying so."""
     import re
 
     import vhdsl
     from tests.backends.conftest import FIXTURES
     from tests.conftest import example_files
+    from tests.importers.test_hanim_import import assert_same_limits
 
-    checked = 0
+    checked, left_out = 0, set()
     for path in example_files() + sorted(FIXTURES.glob("*.vh")):
         model = vhdsl.load(path)
         for name in [n for n in model.motion_names if n in model.program.local_motions]:
@@ -320,11 +324,20 @@ def test_hanim_motion_comes_back_as_a_dense_motion(tmp_path):
                 # in the file (frameDuration has 12 decimals: a motion that jumps at a
                 # frame time must be sampled on the same side of the jump)
                 step = original.duration / (frames - 1) if frames > 1 else 0.0
-                a = original.skeleton.forward(original.sample(times=np.arange(frames) * step).values).positions
+                values = original.sample(times=np.arange(frames) * step).values
+                a = original.skeleton.forward(values).positions
                 b = back.skeleton.forward(back.sample(times=np.arange(frames) * frame).values).positions
                 assert np.abs(a - b).max() <= 1e-6 * original.skeleton.height, (x3d.name, np.abs(a - b).max())
+                sk = original.skeleton
+                beyond = np.maximum(sk.dof_limits[:, 0] - values, 0) + np.maximum(values - sk.dof_limits[:, 1], 0)
+                outside = {sk.joints[j].name for j in sk.dof_joint[(beyond > 1e-9).any(axis=0)]}
+                dropped = set(re.findall(r"joint (\w+): its motions go outside its own llimit/ulimit", text))
+                assert dropped <= outside, (x3d.name, dropped, outside)
+                assert_same_limits(sk, back.skeleton, x3d, skip=outside)
+                left_out |= {(path.stem, name, j) for j in outside}
                 checked += 1
     assert checked >= 10
+    assert left_out <= {("interpolations", "swing", "l_shoulder")}  # measured: the only one; every other joint's limits are checked
     values = re.search(r"values='([^']*)'", (tmp_path / "walk-walk.x3d").read_text(encoding="utf-8")).group(1).split()
     table = (tmp_path / "walk-walk.x3d.vh").read_text(encoding="utf-8").split("frames {|")[1].split("|}")[0].split()
     assert values[3:6] == table[3:6]  # humanoid_root's Z X Y rotation of frame 0, as written

@@ -101,10 +101,12 @@ def test_own_output_imports_to_the_same_skeleton_and_limits(own):
         assert [m for m in imported.motion_names] == [motion]
 
 
-def assert_same_limits(sk, ik, where):
+def assert_same_limits(sk, ik, where, skip=()):
     """The imported skeleton ``ik`` has the limits of ``sk`` (the original), about the
-    same axes, to 1e-12 rad."""
+    same axes, to 1e-12 rad (the joints named in ``skip`` aside)."""
     for joint in ik.joints:
+        if joint.name in skip:
+            continue
         mine = sorted((round(float(lo), 12), round(float(hi), 12)) for d in joint.dofs for lo, hi in [tuple(ik.dof_limits[d])] if ik.dof_kind[d] == "rotation" and np.isfinite(lo))
         dofs = [d for d in sk.joints[sk.joint_index(joint.name)].dofs if sk.dof_kind[d] == "rotation"]
         theirs = []
