@@ -276,6 +276,41 @@ def test_layout_c_is_c_contiguous_and_equal_to_the_default(humanoid, rng, frames
     assert np.array_equal(lean.rotations, default.rotations) and lean.rotations.flags.c_contiguous
 
 
+@pytest.mark.parametrize("name", ["tiny", "body17", "dh", "turned_root", "arm2", "oblique"])
+def test_layout_c_equals_the_default_on_every_kind_of_joint(name, rng):
+    """layout="C" runs the kernel on a row-major scratch block seen through a
+    (column, row) view: every step — rest rotations, translations, oblique axes, the
+    constant root with and without q̇ — must give the default's numbers exactly."""
+    if name == "oblique":
+        tiny = fixture_skeleton("tiny")
+        dofs = list(tiny.dofs)
+        for d in (tiny.dof_index("l_hip.rz"), tiny.dof_index("l_slide.tz"), tiny.dof_index("pelvis.ty")):
+            dofs[d] = dataclasses.replace(dofs[d], axis=np.array([1.0, 2.0, -2.0]) / 3.0)
+        skeleton = SkeletonIR(tiny.name, tiny.joints, tuple(dofs), tiny.segments, tiny.sites, tiny.params, tiny.span)
+    else:
+        skeleton = fixture_skeleton(name)
+    q = rng.uniform(-4, 4, (700, len(skeleton.dofs)))
+    for qdot in (None, rng.normal(size=q.shape)):
+        for chunk in (None, 64, 333):
+            default = skeleton.forward(q, qdot, chunk=chunk)
+            c = skeleton.forward(q, qdot, chunk=chunk, layout="C")
+            for attr in ("positions", "rotations", "linear_velocities", "angular_velocities"):
+                a, b = getattr(default, attr), getattr(c, attr)
+                if qdot is None and attr.endswith("velocities"):
+                    assert a is None and b is None
+                    continue
+                assert b.flags.c_contiguous and np.array_equal(a, b), (attr, chunk)
+
+
+@pytest.mark.parametrize("frames", [1, 7, 8, 9, 16, 4080, 8192, 12288])
+def test_layout_c_scratch_rows_are_an_odd_number_of_cache_lines(frames):
+    from vhdsl.ir.kinematics import _scratch_rows
+
+    row = _scratch_rows(frames)
+    assert row >= frames and row % 8 == 0 and (row // 8) % 2 == 1
+    assert row - frames < 16  # never more than two lines of padding
+
+
 def test_an_unknown_layout_is_refused(humanoid):
     with pytest.raises(ValueError, match="layout must be one of 'frames-last', 'C'"):
         humanoid.forward(layout="F")

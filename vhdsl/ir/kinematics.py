@@ -27,10 +27,10 @@ MuJoCo per-frame loop; benchmarks/fk.py):
   operation costs more in page faults than the arithmetic itself.
 * Results are stored frames-last, (J, 3, N) and (J, 3 columns, 3 rows, N), so that
   each chunk writes contiguous rows; :class:`ForwardResult` exposes them as (N, J, 3)
-  and (N, J, 3, 3) views. ``layout="C"`` computes each chunk in a scratch block and
-  transposes it into C-ordered results (:func:`_transpose_chunk`, two passes per
-  block of frames that stay in L2): cheaper than ``np.ascontiguousarray`` of the
-  views afterwards.
+  and (N, J, 3, 3) views. ``layout="C"`` computes each chunk in scratch blocks laid
+  out as the transpose of the C-ordered chunk and copies them there in one
+  ``np.copyto`` per array (:meth:`KinematicPlan._forward_c`): cheaper than
+  ``np.ascontiguousarray`` of the views afterwards.
 
 Velocities are the seed's Eq. 5, V^i = Ŝ^i_{i−1} V^{i−1} + n^i φ̇^i, applied DOF by DOF
 in the world frame: a rotation DOF adds (R a) q̇ to ω; a translation DOF by d = (R a) q
@@ -51,12 +51,13 @@ from vhdsl.ir.rotations import table_sincos
 # Frames per chunk, measured on the humanoid (benchmarks/fk.py): at 4,096 the ~300
 # numpy calls per chunk were a tenth of the time, and 8,192 is ~3 % faster although a
 # joint's rows and its parent's (2 × 12 × 64 KiB) then spill L2 to L3. layout="C"
-# reuses one scratch block per chunk, which it then transposes: 4,080 (30 transposition
-# blocks) is as fast as any there and keeps the block small.
+# computes each chunk in scratch blocks (see _forward_c): 8,192 to 16,384 frames are
+# within noise of each other there (12,288: 1.12x forward(q)'s CPU median against
+# 1.14-1.17x, 15 runs interleaved at load 11) and 4,096 is ~5 % slower (more calls;
+# its transposing copy reads from L3 at any of these sizes).
 DEFAULT_CHUNK = 8192
-C_CHUNK = 4080
+C_CHUNK = 12288
 LAYOUTS = ("frames-last", "C")  # how ForwardResult's arrays are stored (see forward)
-TRANSPOSE_BLOCK = 136  # frames per block of layout="C"'s two-pass transposition
 TRIG_BLOCK = 32768  # angles per sin/cos call: its 7 arrays (1.8 MiB) stay near L2
 
 _ROTATION, _TRANSLATION, _ROTATION_GENERAL, _TRANSLATION_GENERAL = range(4)
@@ -158,33 +159,44 @@ class KinematicPlan:
         return ForwardResult(self.skeleton, positions, stored, linear, angular, recompute=recompute)
 
     def _forward_c(self, q, qdot, size, rotations, work) -> "ForwardResult":
-        """``layout="C"``: each chunk is computed frames-last in scratch blocks that
-        stay in cache, then transposed into C-ordered (N, J, …) results (see
-        :func:`_transpose_chunk`); nothing strides across the whole output, as
+        """``layout="C"``: each chunk is computed frames-last in scratch blocks, then
+        copied into C-ordered (N, J, …) results with one transposing ``np.copyto`` per
+        array and chunk.
+
+        The scratch blocks are (entries, frames) arrays — rotations row-major
+        (J, row, column), which the kernel sees through a (J, column, row) view — so that
+        the chunk of the C-ordered result, (frames, entries), is exactly their transpose
+        and numpy copies it with its inner loop over a frame's contiguous entries. Their
+        rows are padded to an odd number of cache lines (:func:`_scratch_rows`): that
+        copy reads all the rows at once, and at a power-of-two stride they would share a
+        few cache sets. Nothing strides across the whole output, as
         ``np.ascontiguousarray`` of the frames-last views would."""
         n, J = q.shape[0], self.n_joints
         with_velocity = qdot is not None
-        size = max(1, size // TRANSPOSE_BLOCK) * TRANSPOSE_BLOCK if size >= TRANSPOSE_BLOCK else size
         positions = np.empty((n, J, 3))
         stored = np.empty((n, J, 3, 3)) if rotations else None
         linear = np.empty((n, J, 3)) if with_velocity else None
         angular = np.empty((n, J, 3)) if with_velocity else None
-        pos_s, rot_s = np.empty((J, 3, size)), np.empty((J, 3, 3, size))
-        lin_s = np.empty((J, 3, size)) if with_velocity else None
-        ang_s = np.empty((J, 3, size)) if with_velocity else None
-        tmp = np.empty((9 * J, TRANSPOSE_BLOCK))
+        row = _scratch_rows(size)
+        rot_b = np.empty((9 * J, row))  # (J · row · column, frames)
+        rot_s = rot_b.reshape(J, 3, 3, row).transpose(0, 2, 1, 3)  # the kernel's (J, column, row, frames)
+        blocks = [(positions, np.empty((3 * J, row)))]
+        if rotations:
+            blocks.append((stored, rot_b))
+        if with_velocity:
+            blocks += [(linear, np.empty((3 * J, row))), (angular, np.empty((3 * J, row)))]
+        flat = [(out.reshape(n, scratch.shape[0]), scratch) for out, scratch in blocks]
+        pos_s = blocks[0][1].reshape(J, 3, row)
+        lin_s = blocks[-2][1].reshape(J, 3, row) if with_velocity else None
+        ang_s = blocks[-1][1].reshape(J, 3, row) if with_velocity else None
         for start in range(0, n, size):
             stop = min(n, start + size)
             m = stop - start
             lin = lin_s[..., :m] if with_velocity else None
             ang = ang_s[..., :m] if with_velocity else None
             self._chunk(q, qdot, start, stop, pos_s[..., :m], rot_s[..., :m], lin, ang, work)
-            _transpose_chunk(pos_s[..., :m], positions[start:stop], tmp)
-            if rotations:  # stored (J, column, row, m); wanted (m, J, row, column)
-                _transpose_chunk(rot_s[..., :m].transpose(0, 2, 1, 3), stored[start:stop], tmp)
-            if with_velocity:
-                _transpose_chunk(lin, linear[start:stop], tmp)
-                _transpose_chunk(ang, angular[start:stop], tmp)
+            for out, scratch in flat:
+                np.copyto(out[start:stop], scratch[:, :m].T)
         # ForwardResult works on (J, …, N) arrays: hand it views of the C-ordered
         # results; its public (N, …) properties then return those results themselves.
         frames_last = (lambda a: None if a is None else a.transpose(1, 2, 0))
@@ -404,32 +416,14 @@ _PAIR_ORDER = {0: (1, 2), 1: (2, 0), 2: (0, 1)}
 _POS = {0: 0, 1: 1, 2: 0}
 
 
-def _transpose_chunk(src: np.ndarray, dst: np.ndarray, tmp: np.ndarray) -> None:
-    """Copy ``src`` (…, m) — frames last, each frame's row contiguous — into ``dst``
-    (m, …), C-contiguous, for one chunk.
-
-    numpy copies a transposed array element by element with one side strided, at
-    ~3.5 ns a value once the rows are more than a few KiB apart. Two passes per block
-    of TRANSPOSE_BLOCK frames are cheaper: the block's runs are copied contiguously
-    into ``tmp`` (entries, TRANSPOSE_BLOCK), which then stays in L2 while it is
-    transposed into ``dst`` (~1 ns a value together). TRANSPOSE_BLOCK is not a power
-    of two because a power-of-two row stride maps the block's rows to the same cache
-    sets.
-    """
-    m = src.shape[-1]
-    lead = src.shape[:-1]
-    block = TRANSPOSE_BLOCK
-    k = (m // block) * block
-    if k:
-        entries = int(np.prod(lead))
-        t = tmp.reshape(-1)[: entries * block]
-        rows, frames = t.reshape(lead + (block,)), t.reshape(entries, block).T
-        out = dst[:k].reshape(k // block, block, entries)
-        for i in range(k // block):
-            np.copyto(rows, src[..., i * block : (i + 1) * block])
-            np.copyto(out[i], frames)
-    if k < m:
-        np.copyto(dst[k:], np.moveaxis(src[..., k:], -1, 0))
+def _scratch_rows(frames: int) -> int:
+    """Row length, in frames, of a scratch block of layout="C": at least ``frames``, a
+    whole number of 64-byte cache lines, and an odd one. Rows that far apart fall into
+    every cache set in turn, so the transposing copy, which reads one value from each
+    of ~200 rows per output frame, keeps all of them cached; at 8,192 frames (64 KiB)
+    they would all map to the same few sets (measured: the copy took twice as long)."""
+    lines = -(-frames // 8)
+    return 8 * (lines + 1 - lines % 2)
 
 
 class _Workspace:
