@@ -327,19 +327,30 @@ def test_requests_are_answered_from_the_last_good_analysis_while_one_runs(projec
         time.sleep(0.1)
 
 
-def test_the_outline_scans_the_file_once_however_many_keys(monkeypatch):
+@pytest.mark.parametrize("runs", [True, False])
+def test_the_outline_scans_the_file_once_however_many_keys(runs, monkeypatch):
     """Document symbols were quadratic: each key's time was printed by a printer that
-    rescanned the whole file's comments. The file's trivia is now scanned once."""
+    rescanned the whole file's comments. The file's trivia is now scanned once when a
+    key node's time is printed, and not at all for keys the parser kept as runs (their
+    times are read from the columns: ``runs``); with runs off, every key is a node."""
+    import vhdsl.syntax.parser as parser
     from vhdsl.lsp import server
-    from vhdsl.lsp.analysis import analyze_document
+    from vhdsl.lsp.analysis import Analysis
+    from vhdsl.source import SourceFile
     from vhdsl.syntax import lexer
 
-    analysis = analyze_document(big_text(1500), str(ROOT / "big.vh"), lint=False)
+    if not runs:
+        monkeypatch.setitem(parser._SHORTCUTS, "KEY", ("key_decl", parser._read_key))
+    source = SourceFile(str(ROOT / "big.vh"), big_text(1500))
+    module, problems = parser.parse_source(source)
+    assert not problems
+    analysis = Analysis(source.path, source, module)
     scans = []
     real = lexer.scan_trivia
     monkeypatch.setattr(lexer, "scan_trivia", lambda data: scans.append(len(data)) or real(data))
     symbols = server.symbols_answer(analysis, "utf-16")
-    keys = sum(len(s.children or []) for s in symbols if s.kind == 12)
-    assert keys > 100 and scans == [len(analysis.source.data)]
+    keys = sum(len(s.get("children", [])) for s in symbols.value if s["kind"] == 12)
+    once = [] if runs else [len(source.data)]
+    assert keys > 100 and scans == once
     assert server.symbols_answer(analysis, "utf-16") is symbols, "kept on the analysis"
-    assert scans == [len(analysis.source.data)]
+    assert scans == once

@@ -4,6 +4,11 @@
 skeleton or module) and what it refers to; :func:`hover`, :func:`definition`,
 :func:`completion` and :func:`document_symbols` answer from it and from the checked
 skeletons. The protocol layer (:mod:`.server`) converts offsets to positions.
+
+A motion's simple keys may be stored as runs of columns (:class:`KeyRun`, built into
+KeyDecl nodes only when ``items`` is read): nothing here reads a motion's ``items``.
+Lookups build the one key under the cursor (:func:`motion_parts`), and the outline and
+the folds read a run's columns, so no request builds a node per key of the file.
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ from dataclasses import dataclass, field
 from vhdsl.semantic.model import Joint, Segment, Skeleton
 from vhdsl.source import Span
 from vhdsl.syntax import ast
+from vhdsl.syntax.keys import UNIT_NAMES, KeyRun
 
 from vhdsl.lsp.analysis import Analysis
 
@@ -89,6 +95,23 @@ def _in_skeleton(decl: ast.SkeletonDecl, offset: int) -> Reference | None:
     return None
 
 
+def motion_parts(decl: ast.MotionDecl, offset: int) -> list:
+    """The items of ``decl`` whose span holds byte ``offset``, as nodes: of a run of
+    keys, only the key at ``offset``, built alone (so a lookup in a motion of a
+    thousand keys builds one key, not a thousand)."""
+    out = []
+    for item in ast.motion_items(decl):
+        if type(item) is KeyRun:
+            span = item.span
+            if span.start <= offset <= span.end:
+                index = int(item.starts.searchsorted(offset, "right")) - 1
+                if index >= 0 and offset <= int(item.ends[index]):
+                    out.append(item.key(index))
+        elif item.span.start <= offset <= item.span.end:
+            out.append(item)
+    return out
+
+
 def _in_motion(decl: ast.MotionDecl, offset: int) -> Reference | None:
     skeleton = decl.skeleton.value
     if _inside(decl.skeleton.span, offset):
@@ -96,7 +119,7 @@ def _in_motion(decl: ast.MotionDecl, offset: int) -> Reference | None:
     if _inside(decl.name.span, offset):
         return Reference("motion", decl.name.value, decl.name.span, skeleton, declaration=True)
     refs: list[ast.DofRef] = []
-    for item in decl.items:
+    for item in motion_parts(decl, offset):  # a reference is inside the item it is in
         if isinstance(item, ast.KeyDecl):
             refs.extend(a.target for a in item.assignments)
         elif isinstance(item, ast.ChannelsDecl):
@@ -259,7 +282,8 @@ def unit_at(module: ast.Module | None, offset: int) -> tuple[str, Span] | None:
             span = Span(node.span.path, data_end - len(unit.encode("utf-8")), data_end)
             if _inside(span, offset):
                 return unit, span
-        for value in ast.node_dict(node).values():
+        values = ast.node_dict(node).values() if type(node) is not ast.MotionDecl else (node.name, node.skeleton, motion_parts(node, offset))
+        for value in values:
             children = value if isinstance(value, list) else (value,)
             for child in children:
                 if isinstance(child, ast.Node) and child.span.start <= offset <= child.span.end:
@@ -396,7 +420,8 @@ def _name_span(analysis: Analysis, span: Span, cls) -> Span | None:
         node = stack.pop()
         if isinstance(node, cls) and node.span.start == span.start:
             return node.name.span
-        stack.extend(getattr(node, "items", []))
+        if not isinstance(node, ast.MotionDecl):  # segments and sites are never in motions
+            stack.extend(getattr(node, "items", []))
     return None
 
 
@@ -428,9 +453,13 @@ def completion_context(text: str, offset: int, found=None) -> tuple[str, str | N
 
     found = found if found is not None else scan_trivia(text.encode("utf-8"))  # ``found``: the text's trivia, if known
     code = found.code(offset)
-    motion = None
-    for match in _MOTION.finditer(code):
-        motion = match
+    # Every search below reads only what it can match (the last motion header, the
+    # text after the last brace or separator): a keystroke at the end of a big file
+    # costs what one near its start does.
+    motion, at = None, code.rfind(b"motion")
+    while at >= 0 and motion is None:
+        motion = _MOTION.match(code, at)
+        at = code.rfind(b"motion", 0, at)
     if motion is None:
         return None
     body = code[motion.end() :]
@@ -438,14 +467,15 @@ def completion_context(text: str, offset: int, found=None) -> tuple[str, str | N
     closed = body.count(b"}") - body.count(b"|}")
     if closed > opened:
         return None  # the motion ends before the cursor
-    channels = _OPEN_CHANNELS.search(body)
+    statement = body[max(body.rfind(b"{"), body.rfind(b"}"), body.rfind(b";")) + 1 :]
+    channels = _OPEN_CHANNELS.search(statement)  # `channels` and no `{`, `}`, `;` after it
     in_channels = channels is not None and not _OTHER_STATEMENT.search(channels.group(1))
-    if not (_OPEN_KEY.search(body) or in_channels):
+    if not (_OPEN_KEY.search(body, body.rfind(b"}") + 1) or in_channels):  # a key's `{`, no `}` after
         return None
-    tail = code.decode("utf-8", errors="replace")
-    if "=" in re.split(r"[{;,]", tail)[-1]:
+    piece = body[max(body.rfind(b"{"), body.rfind(b";"), body.rfind(b",")) + 1 :].decode("utf-8", errors="replace")
+    if "=" in piece:
         return None  # typing a value, not a name
-    found = _PREFIX.search(tail)
+    found = _PREFIX.search(piece)
     return motion.group(1).decode(), found.group(1), found.group(2) or ""
 
 
@@ -532,8 +562,10 @@ def document_symbols(module: ast.Module | None, text_of) -> list[Symbol]:
             out.append(skeleton)
         elif isinstance(item, ast.MotionDecl):
             motion = Symbol(item.name.value, "motion", item.span, item.name.span, f"of {item.skeleton.value}")
-            for part in item.items:
-                if isinstance(part, ast.KeyDecl):
+            for part in ast.motion_items(item):
+                if type(part) is KeyRun:
+                    motion.children.extend(_run_symbols(part))
+                elif isinstance(part, ast.KeyDecl):
                     time = Span(part.span.path, part.time.span.start, part.time.span.end)
                     count = len(part.assignments)
                     motion.children.append(
@@ -543,6 +575,24 @@ def document_symbols(module: ast.Module | None, text_of) -> list[Symbol]:
                     rows, columns = part.values.shape if part.values.size else (0, 0)
                     motion.children.append(Symbol("frames", "frames", part.span, part.span, f"{rows} × {columns}"))
             out.append(motion)
+    return out
+
+
+_NUMBER = re.compile(r"(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")  # the grammar's NUMBER
+
+
+def _run_symbols(run: KeyRun) -> list[Symbol]:
+    """The outline entries of a run's keys, from its columns: what the KeyDecl nodes
+    give (the key time as the formatter prints it: the number as written and its unit;
+    a run's times are never expressions)."""
+    text, base, path, number = run.text, run.base, run.path, _NUMBER.match
+    out = []
+    first = run.first.tolist()
+    for k, (start, end, (t0, t1), unit) in enumerate(zip(run.starts.tolist(), run.ends.tolist(), run.time_spans.tolist(), run.time_units.tolist())):
+        written = number(text, t0 - base).group()
+        count = first[k + 1] - first[k]
+        name = f"key {written} {UNIT_NAMES[unit]}" if unit >= 0 else f"key {written}"
+        out.append(Symbol(name, "key", Span(path, start, end), Span(path, t0, t1), f"{count} value{'s' if count != 1 else ''}"))
     return out
 
 
@@ -587,11 +637,17 @@ def folding_ranges(module: ast.Module | None, source) -> list[Fold]:
     stack = list(module.items) if module is not None else []
     while stack:
         node = stack.pop()
-        if isinstance(node, _FOLDED):
+        if type(node) is KeyRun:  # its keys' folds from its columns
+            for start, end in zip(node.starts.tolist(), node.ends.tolist()):
+                first, last = line(start), line(max(start, end - 1))
+                if last > first:
+                    out.append(Fold(first, last))
+        elif isinstance(node, _FOLDED):
             first, last = line(node.span.start), line(max(node.span.start, node.span.end - 1))
             if last > first:
                 out.append(Fold(first, last))
-            stack.extend(child for child in getattr(node, "items", ()) if isinstance(child, _FOLDED))
+            children = ast.motion_items(node) if type(node) is ast.MotionDecl else getattr(node, "items", ())
+            stack.extend(child for child in children if type(child) is KeyRun or isinstance(child, _FOLDED))
     run: list[int] = []  # the lines of a run of `//` comments, each on its own line
     for comment in trivia(source).comments:
         first, last = line(comment.start), line(max(comment.start, comment.end - 1))

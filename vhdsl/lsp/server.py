@@ -16,18 +16,22 @@ never waits for an analysis in progress; only the very first request on a docume
 waits for its first analysis. Formatting, references and rename run in a second
 thread, which also prepares each analysis's outline and folding ranges as soon as it
 ends (until they are ready, those two requests get the previous analysis's answer, as
-every request does while an analysis runs). Diagnostics in other files (a module the document uses) are published to
+every request does while an analysis runs). Those two are kept in wire form, their
+JSON made once in the side thread (:mod:`.wire`), so the event loop never converts
+a thousand symbols per request. Diagnostics in other files (a module the document uses) are published to
 those files and cleared when they go away.
 """
 
 from __future__ import annotations
 
 import asyncio
+import bisect
 import re
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
+from json.encoder import encode_basestring_ascii as _string  # JSON of a str, as json.dumps
 from urllib.parse import unquote, urlparse
 
 from lsprotocol import types
@@ -41,6 +45,7 @@ from vhdsl.diagnostics.model import Severity
 from vhdsl.lsp import features
 from vhdsl.lsp.analysis import Analysis, analyze_document
 from vhdsl.lsp.positions import UTF16, end_position, offset, position
+from vhdsl.lsp.wire import Prepared, Protocol
 from vhdsl.source import SourceFile, Span
 
 DEBOUNCE = 0.05
@@ -152,7 +157,7 @@ class VhServer(LanguageServer):
     def __init__(self):
         from vhdsl._version import __version__
 
-        super().__init__("vhc", __version__)
+        super().__init__("vhc", __version__, protocol_cls=Protocol)
         self.documents: dict[str, Document] = {}
         self.worker = ThreadPoolExecutor(1, thread_name_prefix="vhc-analysis")
         self.side = ThreadPoolExecutor(1, thread_name_prefix="vhc-requests")
@@ -176,7 +181,11 @@ class VhServer(LanguageServer):
         if document is None:
             return SourceFile(uri_to_path(uri), text_document.source)
         if document.source is None or document.source_version != text_document.version or document.source.text != text_document.source:
-            document.source = SourceFile(uri_to_path(uri), text_document.source)
+            analysed = document.latest
+            if analysed is not None and analysed.source.text == text_document.source:
+                document.source = analysed.source  # its trivia scanned in the side thread
+            else:
+                document.source = SourceFile(uri_to_path(uri), text_document.source)
             document.source_version = text_document.version
         return document.source
 
@@ -284,8 +293,11 @@ class VhServer(LanguageServer):
 
     @staticmethod
     def prepare(analysis: Analysis, encoding: str) -> None:
+        from vhdsl.syntax.lexer import trivia
+
         symbols_answer(analysis, encoding)
         folding_answer(analysis)
+        trivia(analysis.source)  # for completion, which reads the text's comments
 
     async def analysis(self, uri: str) -> Analysis | None:
         """The analysis requests read: the last good one, without waiting for one in
@@ -405,44 +417,84 @@ async def completion(ls: VhServer, params: types.CompletionParams) -> types.Comp
     )
 
 
-def symbols_answer(analysis: Analysis, encoding: str) -> list[types.DocumentSymbol]:
-    """The outline of an analysed document, in LSP types (kept on the analysis)."""
+def _wire_positions(source: SourceFile, encoding: str):
+    """A function giving the JSON of the LSP position of a byte offset of ``source``
+    (what :func:`~vhdsl.lsp.positions.position` gives, without its per-call checks when
+    a byte is a unit)."""
+    if not source.is_ascii:
+        return lambda at: '{"line":%d,"character":%d}' % position(source, at, encoding)
+    starts, end, find = source.line_starts, len(source.data), bisect.bisect_right
+
+    def at(offset: int) -> str:
+        offset = 0 if offset < 0 else end if offset > end else offset
+        line = find(starts, offset) - 1
+        return '{"line":%d,"character":%d}' % (line, offset - starts[line])
+
+    return at
+
+
+def symbols_answer(analysis: Analysis, encoding: str) -> Prepared:
+    """The outline of an analysed document: DocumentSymbol[] in wire form (the JSON
+    lsprotocol's converter makes of those types, written directly: a thousand
+    symbols' dicts and their encoding cost three times as much), kept on the
+    analysis."""
     key = ("symbols", encoding)
     found = analysis.answers.get(key)
     if found is None:
-        from vhdsl.format.printer import expression_printer
+        printer = []
 
-        text_of = expression_printer(analysis.source)  # one printer for every key time
-        source = analysis.source
+        def text_of(expression) -> str:  # one printer for every key time, made if needed
+            if not printer:  # (a run's keys need none: the printer's import is 30 ms)
+                from vhdsl.format.printer import expression_printer
 
-        def convert(symbol: features.Symbol) -> types.DocumentSymbol:
-            return types.DocumentSymbol(
-                name=symbol.name,
-                kind=_SYMBOL_KIND[symbol.kind],
-                range=range_of(source, symbol.span, encoding),
-                selection_range=range_of(source, symbol.name_span, encoding),
-                detail=symbol.detail or None,
-                children=[convert(child) for child in symbol.children] or None,
+                printer.append(expression_printer(analysis.source))
+            return printer[0](expression)
+
+        point = _wire_positions(analysis.source, encoding)
+        kinds = {name: kind.value for name, kind in _SYMBOL_KIND.items()}
+        parts: list[str] = []
+        put = parts.append
+
+        def write(symbol: features.Symbol) -> None:
+            span, name = symbol.span, symbol.name_span
+            put(
+                '{"name":%s,"kind":%d,"range":{"start":%s,"end":%s},"selectionRange":{"start":%s,"end":%s}'
+                % (_string(symbol.name), kinds[symbol.kind], point(span.start), point(span.end), point(name.start), point(name.end))
             )
+            if symbol.detail:
+                put(',"detail":' + _string(symbol.detail))
+            if symbol.children:
+                put(',"children":[')
+                for index, child in enumerate(symbol.children):
+                    if index:
+                        put(",")
+                    write(child)
+                put("]")
+            put("}")
 
-        found = analysis.answers[key] = [convert(s) for s in features.document_symbols(analysis.module, text_of)]
+        put("[")
+        for index, symbol in enumerate(features.document_symbols(analysis.module, text_of)):
+            if index:
+                put(",")
+            write(symbol)
+        put("]")
+        found = analysis.answers[key] = Prepared("".join(parts))
     return found
 
 
-def folding_answer(analysis: Analysis) -> list[types.FoldingRange]:
-    """The folding ranges of an analysed document (kept on the analysis)."""
+def folding_answer(analysis: Analysis) -> Prepared:
+    """The folding ranges of an analysed document: FoldingRange[] in wire form, kept
+    on the analysis."""
     found = analysis.answers.get("folding")
     if found is None:
-        kinds = {"region": types.FoldingRangeKind.Region, "comment": types.FoldingRangeKind.Comment}
-        found = analysis.answers["folding"] = [
-            types.FoldingRange(start_line=f.start, end_line=f.end, kind=kinds[f.kind])
-            for f in features.folding_ranges(analysis.module, analysis.source)
-        ]
+        folds = features.folding_ranges(analysis.module, analysis.source)
+        text = ",".join('{"startLine":%d,"endLine":%d,"kind":"%s"}' % (f.start, f.end, f.kind) for f in folds)
+        found = analysis.answers["folding"] = Prepared(f"[{text}]")
     return found
 
 
 @server.feature(types.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
-async def document_symbol(ls: VhServer, params: types.DocumentSymbolParams) -> list[types.DocumentSymbol]:
+async def document_symbol(ls: VhServer, params: types.DocumentSymbolParams) -> Prepared | list:
     analysis = await ls.analysis(params.text_document.uri)
     if analysis is None:
         return []
@@ -450,7 +502,7 @@ async def document_symbol(ls: VhServer, params: types.DocumentSymbolParams) -> l
 
 
 @server.feature(types.TEXT_DOCUMENT_FOLDING_RANGE)
-async def folding_range(ls: VhServer, params: types.FoldingRangeParams) -> list[types.FoldingRange]:
+async def folding_range(ls: VhServer, params: types.FoldingRangeParams) -> Prepared | list:
     analysis = await ls.analysis(params.text_document.uri)
     if analysis is None:
         return []

@@ -195,10 +195,10 @@ class Trivia:
     the byte ranges of the strings and frame tables (tokens that may hold comment
     markers, braces and white space). :attr:`mask` classifies every byte."""
 
-    __slots__ = ("data", "comments", "opaque", "_mask")
+    __slots__ = ("data", "comments", "opaque", "_mask", "_code")
 
     def __init__(self, data: bytes, comments: list[Comment], opaque: list[tuple[int, int]]):
-        self.data, self.comments, self.opaque, self._mask = data, comments, opaque, None
+        self.data, self.comments, self.opaque, self._mask, self._code = data, comments, opaque, None, None
 
     @property
     def mask(self) -> bytearray:
@@ -220,14 +220,15 @@ class Trivia:
 
     def code(self, end: int | None = None) -> bytes:
         """The bytes up to ``end`` with every comment blanked to spaces (for readers
-        that look for keywords and braces in text that may not parse)."""
-        data = bytearray(self.data[:end])
-        for comment in self.comments:
-            if end is not None and comment.start >= end:
-                break
-            stop = comment.end if end is None else min(comment.end, end)
-            data[comment.start : stop] = b" " * (stop - comment.start)
-        return bytes(data)
+        that look for keywords and braces in text that may not parse). The whole
+        file's is built once (completion asks for it at every keystroke, and a big
+        file has thousands of comments); a prefix of it is a slice."""
+        if self._code is None:
+            data = bytearray(self.data)
+            for comment in self.comments:
+                data[comment.start : comment.end] = b" " * (comment.end - comment.start)
+            self._code = bytes(data)
+        return self._code if end is None else self._code[:end]
 
 
 def scan_trivia(data: bytes) -> Trivia:
