@@ -59,6 +59,11 @@ DEFAULT_CHUNK = 8192
 C_CHUNK = 12288
 LAYOUTS = ("frames-last", "C")  # how ForwardResult's arrays are stored (see forward)
 TRIG_BLOCK = 32768  # angles per sin/cos call: its 7 arrays (1.8 MiB) stay near L2
+# Frames per copy when q's chunk is transposed to (DOFs, frames): q is (N, D), so the
+# copy reads each frame's row once per DOF; 512 frames of the humanoid's 37 (150 KiB)
+# stay in L2 for those re-reads, where a whole chunk of 8,192 frames (2.4 MB) is read
+# from L3 (measured: 5.9 ms per 100,000 frames against 9.4; 256 and 2,048 were slower).
+Q_BLOCK = 512
 
 _ROTATION, _TRANSLATION, _ROTATION_GENERAL, _TRANSLATION_GENERAL = range(4)
 
@@ -224,11 +229,11 @@ class KinematicPlan:
         n = stop - start
         # The angles, transposed to (D, n) in the same pass: each DOF's row contiguous.
         angles = work.angles[:, :n]
-        np.copyto(angles, q[start:stop].T)
+        _transpose_frames(q[start:stop], angles)
         qdt = None
         if qdot is not None:
             qdt = work.qdot[:, :n]
-            np.copyto(qdt, qdot[start:stop].T)
+            _transpose_frames(qdot[start:stop], qdt)
         if len(self.rotation_dofs):
             # sin/cos of every rotation DOF at once (rotations.TableSinCos).
             sines, cosines = work.sines[:, :n], work.cosines[:, :n]
@@ -414,6 +419,12 @@ _SINCOS = table_sincos()
 _PAIRS = {0: slice(1, 3), 1: slice(0, 3, 2), 2: slice(0, 2)}
 _PAIR_ORDER = {0: (1, 2), 1: (2, 0), 2: (0, 1)}
 _POS = {0: 0, 1: 1, 2: 0}
+
+
+def _transpose_frames(src: np.ndarray, dst: np.ndarray) -> None:
+    """``dst`` (D, n) = ``src`` (n, D).T, Q_BLOCK frames per copy (see Q_BLOCK)."""
+    for start in range(0, src.shape[0], Q_BLOCK):
+        np.copyto(dst[:, start : start + Q_BLOCK], src[start : start + Q_BLOCK].T)
 
 
 def _scratch_rows(frames: int) -> int:
