@@ -168,9 +168,12 @@ CODE, SPACE, COMMENT = 0, 1, 2
 """The classes of :attr:`Trivia.mask`: a byte of a token, of white space between
 tokens, of a comment."""
 
+# The lookahead names the bytes every alternative starts with: the regex engine then
+# skips to the next of them at C speed instead of trying each alternative at every byte
+# (twice as fast over a file of code; the same matches).
 _TRIVIA = re.compile(
-    rf"(?P<comment>{LINE_COMMENT}|{BLOCK_COMMENT}|/\*(?:.|\n)*)"
-    rf"|(?P<opaque>{FRAME_TABLE}|\{{\|[^|]*|{STRING}|\"[^\"\\\n]*(?:\\.[^\"\\\n]*)*)".encode("ascii"),
+    rf"(?=[/\"{{])(?:(?P<comment>{LINE_COMMENT}|{BLOCK_COMMENT}|/\*(?:.|\n)*)"
+    rf"|(?P<opaque>{FRAME_TABLE}|\{{\|[^|]*|{STRING}|\"[^\"\\\n]*(?:\\.[^\"\\\n]*)*))".encode("ascii"),
 )
 _SPACES = bytes(SPACE if b in b" \t\r\n\f" else CODE for b in range(256))
 _BOM = "\ufeff".encode("utf-8")
