@@ -16,10 +16,11 @@ never waits for an analysis in progress; only the very first request on a docume
 waits for its first analysis. Formatting, references and rename run in a second
 thread, which also prepares each analysis's outline and folding ranges as soon as it
 ends (until they are ready, those two requests get the previous analysis's answer, as
-every request does while an analysis runs). Those two are kept in wire form, their
-JSON made once in the side thread (:mod:`.wire`), so the event loop never converts
-a thousand symbols per request. Diagnostics in other files (a module the document uses) are published to
-those files and cleared when they go away.
+every request does while an analysis runs); a document's first outline, which has no
+previous one, is prepared by the worker before the diagnostics go out. Those two are
+kept in wire form, their JSON made once (:mod:`.wire`), so the event loop never
+converts a thousand symbols per request. Diagnostics in other files (a module the
+document uses) are published to those files and cleared when they go away.
 """
 
 from __future__ import annotations
@@ -224,9 +225,16 @@ class VhServer(LanguageServer):
             return
         text_document = self.workspace.get_text_document(uri)
         text, version, encoding = text_document.source, text_document.version, self.encoding
+        first = document.good is None  # no outline yet that a request could be given
 
         def work():
             analysis = analyze_document(text, uri_to_path(uri))
+            if first and analysis.module is not None:
+                # The first outline of a document: the editor asks for it as soon as
+                # it opens the file, and it has no older one to be given meanwhile.
+                # Made here, before the diagnostics go out (about 20 ms), rather than
+                # in the side thread while the first requests compete for the GIL.
+                self.prepare(analysis, encoding)
             return analysis, lsp_diagnostics(analysis, uri, encoding)
 
         document.running = asyncio.get_running_loop().run_in_executor(self.worker, work)
@@ -252,7 +260,9 @@ class VhServer(LanguageServer):
             if analysis.skeletons:
                 document.with_skeletons = analysis
             self.publish(document, by_file, version)
-            if analysis.module is not None and not document.again:
+            if ("symbols", self.encoding) in analysis.answers:
+                document.prepared = analysis  # prepared in the worker (a first analysis)
+            elif analysis.module is not None and not document.again:
                 # The outline and the folds, ready before the editor asks for them.
                 document.preparing = job = self.side.submit(self.prepare, analysis, self.encoding)
                 job.add_done_callback(lambda _: setattr(document, "prepared", analysis))
@@ -295,9 +305,9 @@ class VhServer(LanguageServer):
     def prepare(analysis: Analysis, encoding: str) -> None:
         from vhdsl.syntax.lexer import trivia
 
+        trivia(analysis.source)  # first (2 ms): completion, asked at once, reads it
         symbols_answer(analysis, encoding)
         folding_answer(analysis)
-        trivia(analysis.source)  # for completion, which reads the text's comments
 
     async def analysis(self, uri: str) -> Analysis | None:
         """The analysis requests read: the last good one, without waiting for one in
