@@ -28,10 +28,11 @@ SKELETON = (
 GAPS = [" ", "  ", "\n    ", "\r\n  ", " // c\n  ", " /* c */ ", "\t"]
 
 
-def generated(rng: random.Random, keys: int) -> str:
+def generated(rng: random.Random, keys: int, comment: str = "c") -> str:
     """A motion of simple keys in many layouts (gaps, comments, units, signs, one to
     three values, one line or several), with a few keys only the token parse reads
-    (an expression) among them, so runs are broken up."""
+    (an expression) among them, so runs are broken up; ``comment`` is the text of the
+    comments among the keys (not ASCII: the offsets are bytes, not characters)."""
     lines, time = ["motion m of S {", "  duration 100 s"], 0.0
     for k in range(keys):
         time += rng.choice([0.25, 0.5, 1.0])
@@ -44,7 +45,7 @@ def generated(rng: random.Random, keys: int) -> str:
             number = "2 * 3" if rng.random() < 0.03 else f"{rng.uniform(0, 1):.3f}"
             values.append(f"{target}{gap()}={gap()}{sign}{number}{' ' + unit if unit else ''}")
         body = rng.choice(["; ", ";" + gap(), ", "]).join(values)
-        lines.append(f"  // key {k}" if rng.random() < 0.2 else "")
+        lines.append(f"  // key {k} {comment}" if rng.random() < 0.2 else "")
         lines.append(f"  key {when} {{{gap()}{body}{gap()}}}")
     lines.append("}")
     return SKELETON + "\n".join(lines) + "\n"
@@ -72,7 +73,7 @@ def built(module) -> bool:
 def test_outline_folds_and_lookups_over_runs_are_the_per_key_parse_s(seed, monkeypatch):
     from vhdsl.format.printer import expression_printer
 
-    text = generated(random.Random(seed), 150)
+    text = generated(random.Random(seed), 150, "c" if seed % 2 else "ü 😀 — c")
     with_runs, per_key = both(text, monkeypatch)
     assert any(type(i) is KeyRun for m in motions(with_runs) for i in ast.motion_items(m))
     assert not any(type(i) is KeyRun for m in motions(per_key) for i in ast.motion_items(m))
@@ -84,7 +85,8 @@ def test_outline_folds_and_lookups_over_runs_are_the_per_key_parse_s(seed, monke
     assert sorted(vars(f).items() for f in folds) == sorted(vars(f).items() for f in features.folding_ranges(per_key, source))
     rng = random.Random(seed)
     start = text.index("motion m")
-    for offset in sorted(rng.sample(range(start, len(text)), 600)):
+    start = len(text[:start].encode("utf-8"))
+    for offset in sorted(rng.sample(range(start, len(text.encode("utf-8"))), 600)):
         assert features.reference_at(with_runs, offset) == features.reference_at(per_key, offset), offset
         assert features.unit_at(with_runs, offset) == features.unit_at(per_key, offset), offset
     assert not built(with_runs), "a request built every key of a motion"
