@@ -5,8 +5,9 @@ per-joint steps once; :meth:`KinematicPlan.forward` then runs those steps over t
 frames in cache-sized chunks. There is no Python loop per frame: the loops are over
 chunks, joints and DOFs, and every operation inside acts on all frames of a chunk.
 
-How it stays fast (100,000 frames of the 37-DOF humanoid in about 0.1 s of CPU, ~4x a
-MuJoCo per-frame loop; benchmarks/fk.py):
+How it stays fast (100,000 frames of the 37-DOF humanoid in 0.12–0.15 s of CPU, 3.4–5x a
+MuJoCo per-frame loop in the same run on a loaded 2-core VM; benchmarks/fk.py, figures in
+docs/cli.md):
 
 * A rotation is held as per-frame column arrays, written in place in the output rows
   of the chunk, and a DOF about a coordinate axis updates only the two columns it
