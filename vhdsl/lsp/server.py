@@ -342,6 +342,48 @@ class VhServer(LanguageServer):
 server = VhServer()
 
 
+WARM_UP = """use humanoid
+// the server's warm-up: every stage an analysis of a keyed motion goes through
+skeleton WarmUp(height = 1.8 m) {
+    joint root root {
+        at (0, 1, 0) m
+        dof rx [-90 deg, 90 deg], ty
+        segment trunk {
+            length 0.1 H
+            mass 1 kg
+        }
+    }
+}
+motion warm_up of Humanoid {
+    duration 1 s
+    interpolate linear
+    // a key
+    key 0 s { l_knee.rx = 0 deg; vl5.rx = 1 deg }
+    key 0.5 s { l_knee.rx = 10 deg; vl5.rx = 2 deg }
+    key 1 s { l_knee.rx = 20 deg; vl5.rx = 3 deg }
+}
+"""
+"""A small document analysed (and outlined) once in the worker at start-up."""
+
+
+def warm_up() -> None:
+    """Analyse :data:`WARM_UP` and prepare its outline, and drop the result: the
+    imports and first calls of every stage (lark's parser, the IR, numpy's and the
+    lint rules' modules, the formatter) cost about 0.5 s CPU once per process, which
+    the document opened first would otherwise pay before its diagnostics.
+    :func:`serve` queues it as the worker's first job, before the client's first
+    message is read, so it runs while the client starts and the handshake goes on; an
+    open that comes later finds it done, one that comes at once waits no longer than
+    it would have. Any error is ignored: a real document's analysis reports its own."""
+    try:
+        analysis = analyze_document(WARM_UP, "<vhc warm-up>")
+        if analysis.module is not None:
+            VhServer.prepare(analysis, UTF16)
+        import vhdsl.format.printer  # noqa: F401 - what formatting (the side thread) imports
+    except Exception:  # noqa: BLE001 - a warm-up is never worth a failure
+        pass
+
+
 @server.feature(types.INITIALIZED)
 def initialized(ls: VhServer, params: types.InitializedParams) -> None:
     # The analysis thread holds the GIL in slices: a short slice lets the event loop
@@ -621,5 +663,6 @@ async def formatting(ls: VhServer, params: types.DocumentFormattingParams) -> li
 
 def serve() -> int:
     """Run the server on stdin/stdout until the client says exit."""
+    server.worker.submit(warm_up)  # the worker's first job: see warm_up
     server.start_io()
     return 0
