@@ -163,12 +163,20 @@ class Context:
         return joint_kind(name, self.config.joint_kinds)
 
     def model(self, skeleton: Skeleton):
-        """The kinematic model of ``skeleton`` (from the FK IR), built once per file."""
+        """The kinematic model of ``skeleton`` (from the FK IR), built once per file.
+        A skeleton of the program is lowered by the program's own Model
+        (:func:`vhdsl.ir.model.solved_model`, which the motion rules lower the motions
+        with), so each skeleton is lowered, and its FK plan made, once per lint."""
         key = id(skeleton)
         if key not in self._models:
-            from vhdsl.rules.kinematic_model import kinematic_model
+            from vhdsl.rules.kinematic_model import IRModel, kinematic_model
 
-            self._models[key] = kinematic_model(skeleton)
+            if self.program.skeletons.get(skeleton.name) is skeleton:
+                from vhdsl.ir.model import solved_model
+
+                self._models[key] = IRModel(solved_model(self.program).skeleton(skeleton.name))
+            else:
+                self._models[key] = kinematic_model(skeleton)
         return self._models[key]
 
 

@@ -52,6 +52,7 @@ class AngularSpeed(Rule):
 
     def check(self, ctx):
         limit = math.radians(ctx.tolerance(self))
+        rotation_columns: dict[int, tuple] = {}  # by skeleton: its motions share them
         for motion in ctx.motions():
             skeleton = motion.skeleton
             dof_names = skeleton.dof_names
@@ -77,19 +78,23 @@ class AngularSpeed(Rule):
 
             angles = relative_angles(rotations)  # (N-1, J)
             if motion.interpolation != "slerp":
-                per_dof = np.abs(np.diff(q, axis=0))
-                offset = 0
-                for j, joint in enumerate(skeleton.joints):
-                    cols = [offset + k for k, d in enumerate(joint.dofs) if d.kind == "rotation"]
-                    if cols:
-                        angles[:, j] = np.maximum(angles[:, j], per_dof[:, cols].max(axis=1))
-                    offset += len(joint.dofs)
+                if id(skeleton) not in rotation_columns:
+                    rotation_columns[id(skeleton)] = _rotation_columns(skeleton)
+                cols, joints, starts = rotation_columns[id(skeleton)]
+                if len(cols):
+                    # Each joint's largest rotational DOF change: one max over each
+                    # joint's run of columns (they are consecutive, joint by joint).
+                    per_dof = np.abs(np.diff(q[:, cols], axis=0))
+                    largest = np.maximum.reduceat(per_dof, starts, axis=1)
+                    angles[:, joints] = np.maximum(angles[:, joints], largest)
             speeds = np.where(keep[:, None], angles / np.where(keep, dt, 1.0)[:, None], 0.0)
-            for j, joint in enumerate(skeleton.joints):
-                worst = int(np.argmax(speeds[:, j]))
-                speed = float(speeds[worst, j])
-                if speed <= limit * (1 + 1e-9):
-                    continue
+            fastest = np.argmax(speeds, axis=0)  # per joint: the first interval at its maximum
+            top = speeds[fastest, np.arange(speeds.shape[1])]
+            # ``not <=`` rather than ``>``: a NaN speed is reported, as it always was.
+            for j in np.flatnonzero(~(top <= limit * (1 + 1e-9))).tolist():
+                joint = skeleton.joints[j]
+                worst = int(fastest[j])
+                speed = float(top[j])
                 t0, t1 = float(times[worst]), float(times[worst + 1])
                 span, labels = _where(motion, joint, worst + 1, anchors)
                 yield self.diagnostic(
@@ -99,6 +104,22 @@ class AngularSpeed(Rule):
                     labels=labels,
                     help="check this key's time and values; raise the maximum (VH421 in [tool.vhc.tolerances]) for truly fast motion",
                 )
+
+
+def _rotation_columns(skeleton):
+    """(columns of q, joint of each run, start of each run in ``columns``): the
+    rotational DOFs' columns (``q``'s layout: each joint's DOFs in order, joint after
+    joint), grouped into one run per joint that has any."""
+    cols, joints, starts = [], [], []
+    offset = 0
+    for j, joint in enumerate(skeleton.joints):
+        mine = [offset + k for k, d in enumerate(joint.dofs) if d.kind == "rotation"]
+        if mine:
+            joints.append(j)
+            starts.append(len(cols))
+            cols.extend(mine)
+        offset += len(joint.dofs)
+    return np.array(cols, dtype=np.intp), np.array(joints, dtype=np.intp), np.array(starts, dtype=np.intp)
 
 
 def _key_samples(motion, column):
