@@ -49,8 +49,12 @@ from vhdsl.lsp.positions import UTF16, end_position, offset, position
 from vhdsl.lsp.wire import Prepared, Protocol
 from vhdsl.source import SourceFile, Span
 
-DEBOUNCE = 0.05
-"""Seconds of quiet after a change before the document is analysed again."""
+DEBOUNCE = 0.02
+"""Seconds of quiet after a change before the document is analysed again. It only
+has to gather the notifications one edit sends at once (a paste, an auto-closed
+bracket): a longer burst of typing cannot pile analyses up anyway, since changes
+made while one runs ask for a single more when it ends. Every change's diagnostics
+wait this long, so it is kept short (it was 50 ms)."""
 
 _SEVERITY = {
     Severity.ERROR: types.DiagnosticSeverity.Error,
