@@ -5,14 +5,17 @@ Run: ``python benchmarks/lint.py [N] [JOBS,...] [M]`` (default 500 files, ``1,2,
 
 **What the 500 files are.** The goal was set when every example was a keyed or dense
 motion. Since then some examples carry constraints (``plant``, ``pin``, ``reach``,
-``floor``) that every check solves — seconds of IK per file — so a copy of all the
-examples measures the solver, not linting. The N files are therefore copies of the
-examples whose check solves nothing (found by checking each: walk, the seed's right
-leg, the mocap sample; each uses the stdlib Humanoid or declares its own skeleton),
-their key values nudged so that no two files are identical: a project's ordinary
-motion files. The constrained examples (gymnastics, walk_hanim, walk_retargeted,
-composition) are timed as well, on M copies of their own, with the ``walk.vh`` they
-use beside them: that cost is real and is printed, not hidden.
+``floor``) that every check solves — seconds of IK per file — and one is made of other
+motions (``composition.vh``: a dozen ``from`` motions lowered and sampled through the
+motion algebra, about 0.4 s of CPU a file at load 11, 30 times a keyed file), so a copy
+of all the examples measures the solver and the algebra, not linting. The N files are
+therefore copies of the examples whose motions are all keyed or dense (found by
+checking each: no constraint to solve, no composition — walk, the seed's right leg,
+the mocap sample; each uses the stdlib Humanoid or declares its own skeleton), their
+key values nudged so that no two files are identical: a project's ordinary motion
+files. The other examples (gymnastics, walk_hanim, walk_retargeted, composition) are
+timed as well, on M copies of their own, with the ``walk.vh`` they use beside them:
+that cost is real and is printed, not hidden.
 
 Each row is a fresh ``vhc lint -j JOBS --format concise`` process over the folder,
 interleaved, 3 times (medians; once for the constrained files): wall clock with
@@ -43,9 +46,12 @@ GOAL_FILES = 500
 
 
 def solves(path: Path) -> bool:
-    """Whether checking ``path`` solves constraints (in a fresh process: the
-    benchmark itself imports nothing of vhdsl)."""
-    code = "import sys, vhdsl\nfrom vhdsl.ir.model import needs_solving\nprint(needs_solving(vhdsl.check(sys.argv[1])))"
+    """Whether checking ``path`` solves constraints or lowers a composed motion (in a
+    fresh process: the benchmark itself imports nothing of vhdsl)."""
+    code = (
+        "import sys, vhdsl\nfrom vhdsl.ir.model import needs_solving\np = vhdsl.check(sys.argv[1])\n"
+        "print(needs_solving(p) or any(m.composition is not None for m in p.motions.values()))"
+    )
     out = subprocess.run([sys.executable, "-c", code, str(path)], env=dict(os.environ, PYTHONPATH=str(ROOT)), capture_output=True, text=True, check=True)
     return out.stdout.strip() == "True"
 
@@ -146,7 +152,7 @@ def main() -> int:
     print(f"goal: `vhc lint -j 2` on {GOAL_FILES} files ≤ {GOAL_S:g} s wall on an idle machine, and a speed-up over -j 1; anchor: -j {job_counts[0]}, same run")
     print(f"load average {load}; {os.cpu_count()} CPUs; medians of {runs}")
     table(
-        f"{n} files, copies of the examples that solve no constraints ({', '.join(p.name for p in plain)}); {findings} findings, the same for every -j",
+        f"{n} files, copies of the keyed and dense examples ({', '.join(p.name for p in plain)}); {findings} findings, the same for every -j",
         n,
         rows,
         walls,
@@ -159,7 +165,7 @@ def main() -> int:
         print(f"goal, -j 2 on {n} files: {wall:.2f} s wall ({verdict} in this run; wall counts only on an idle machine), speed-up {statistics.median(walls['1']) / wall:.2f}x over -j 1")
     if n_heavy:
         table(
-            f"{n_heavy} files, copies of the constrained examples ({', '.join(p.name for p in constrained)}), walk.vh beside them; one run each",
+            f"{n_heavy} files, copies of the constrained and composed examples ({', '.join(p.name for p in constrained)}), walk.vh beside them; one run each",
             n_heavy,
             heavy_rows,
             heavy_walls,

@@ -51,3 +51,22 @@ def test_a_crashing_rule_is_an_internal_error(monkeypatch):
     monkeypatch.setattr(UnusedSite, "check", boom)
     found = lint_paths([str(FIXTURES / "style.unused-site" / "pass.vh")], Config()).diagnostics
     assert [d.code for d in found] == ["VH902"] and "VH502" in found[0].message
+
+
+def test_workers_give_what_one_process_gives_and_leave_the_collector_as_it_was(tmp_path):
+    """With -j, this process lints the first file itself (its findings first) and the
+    forked workers the rest, over frozen heap: the result is -j 1's, findings, order
+    and the sources they point into alike, and nothing stays frozen after."""
+    import gc
+
+    names = ["style.unused-site", "style.unused-segment", "style.unused-site", "style.unused-segment"]
+    for i, name in enumerate(names):
+        for kind in ("fail", "pass"):
+            (tmp_path / f"{i}_{kind}.vh").write_bytes((FIXTURES / name / f"{kind}.vh").read_bytes())
+    serial = lint_paths([str(tmp_path)], Config(), jobs=1)
+    parallel = lint_paths([str(tmp_path)], Config(), jobs=2)
+    assert serial.files == parallel.files and len(serial.files) == 8
+    assert serial.diagnostics and serial.diagnostics == parallel.diagnostics
+    assert serial.diagnostics[0].span.path == serial.files[0]  # the parent's own file, first
+    assert set(serial.sources) == set(parallel.sources)
+    assert gc.get_freeze_count() == 0 and gc.isenabled()

@@ -16,6 +16,8 @@ suppressions are applied.
 
 from __future__ import annotations
 
+import gc
+import itertools
 import os
 import sys
 import time
@@ -198,21 +200,36 @@ def lint_paths(paths: list[str], config: Config | ConfigFinder, jobs: int | None
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    # Where fork exists, import everything (numpy, pydantic, lark and its tables)
-    # once here, so that the workers start warm instead of importing it each.
-    context = None
+    context, first, initializer = None, [], _warm
     if sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods():
-        _warm()
+        # Where fork exists, this process lints the first file itself before the
+        # workers start: that imports what a lint needs (numpy, the IR and its sine
+        # table, each rule's own imports; lark only if the file was not in the parse
+        # cache) and checks the modules files share (the stdlib's humanoid, kept by
+        # .module_cache) once, here, and every worker inherits it all instead of doing
+        # it again. The first file's findings are its own (the same a worker would
+        # give), first in the order.
+        first = [lint_file(*jobs_list[0])]
+        initializer = None
+        jobs_list = jobs_list[1:]
+        # What is alive now stays alive in every worker: frozen, the workers' own
+        # collections never walk it (nor write to its pages, which fork shares).
+        gc.freeze()
         context = multiprocessing.get_context("fork")
     # Chunks of several files keep the pickling round trips few; map keeps the order.
-    chunk = max(1, min(16, len(files) // (jobs * 4)))
-    with ProcessPoolExecutor(max_workers=jobs, initializer=_warm, mp_context=context) as pool:
-        outcomes = pool.map(_lint_one, jobs_list, chunksize=chunk)
-        return _collect(result, outcomes, len(files), progress)
+    chunk = max(1, min(16, len(jobs_list) // (jobs * 4)))
+    try:
+        with ProcessPoolExecutor(max_workers=jobs, initializer=initializer, mp_context=context) as pool:
+            outcomes = itertools.chain(first, pool.map(_lint_one, jobs_list, chunksize=chunk))
+            return _collect(result, outcomes, len(files), progress)
+    finally:
+        if context is not None:
+            gc.unfreeze()
 
 
 def _warm() -> None:
-    """Import the heavy stages once per worker, before the first file arrives."""
+    """Import the heavy stages once per worker, before the first file arrives (where
+    workers are spawned, not forked)."""
     from vhdsl.rules.base import all_rules
     from vhdsl.syntax.parser import lark_parser
     import vhdsl.semantic.loader  # noqa: F401
