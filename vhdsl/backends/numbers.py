@@ -59,10 +59,11 @@ def shortest(values, sep: str = " ") -> str:
     (``repr``: ``0.1`` -> ``0.1``, ``1/3`` -> ``0.3333333333333333``), without a
     trailing ``.0`` and never ``-0``; deterministic (IEEE round-trip)."""
     out = []
-    for v in np.asarray(values, dtype=float).ravel():
+    # tolist: Python floats, the same doubles, without a numpy scalar per value
+    for v in np.asarray(values, dtype=float).ravel().tolist():
         if not math.isfinite(v):
             raise ValueError(f"cannot write {v} as a number")
-        text = "0" if v == 0.0 else repr(float(v))
+        text = "0" if v == 0.0 else repr(v)
         out.append(text[:-2] if text.endswith(".0") else text)
     return sep.join(out)
 

@@ -18,6 +18,7 @@ path is cut to its file name, so output never depends on where a checkout lives.
 
 from __future__ import annotations
 
+import bisect
 import math
 import os
 from dataclasses import dataclass
@@ -94,9 +95,10 @@ class Locator:
 
     def __init__(self, sources=None):
         self._sources = dict(sources or {})
-        self._lines: dict[str, np.ndarray | None] = {}
+        self._lines: dict[str, list[int] | None] = {}
+        self._shown: dict[str, str] = {}  # path -> display_path(path): one per node otherwise
 
-    def _line_starts(self, path: str) -> np.ndarray | None:
+    def _line_starts(self, path: str) -> list[int] | None:
         """Byte offsets of the line starts of ``path`` (LF, CRLF and a CR alone end a
         line, as :attr:`vhdsl.source.SourceFile.line_starts` says), found with numpy:
         a 20 MB capture has 72,000 lines, and a regex match object per line cost a
@@ -120,17 +122,20 @@ class Locator:
                 lone = cr[(cr + 1 >= len(b)) | (b[np.minimum(cr + 1, len(b) - 1)] != 10)]
                 ends = np.concatenate([np.flatnonzero(b == 10), lone])
                 ends.sort()
-                self._lines[path] = np.concatenate([[0], ends + 1])
+                # a list: one bisect per node is a tenth of np.searchsorted's call
+                self._lines[path] = [0, *(ends + 1).tolist()]
         return self._lines[path]
 
     def where(self, span) -> str:
         if span is None:
             return ""
         starts = self._line_starts(span.path)
-        shown = display_path(span.path)
+        shown = self._shown.get(span.path)
+        if shown is None:
+            shown = self._shown[span.path] = display_path(span.path)
         if starts is None or not len(starts):
             return shown
-        return f"{shown}:{int(np.searchsorted(starts, span.start, side='right'))}"
+        return f"{shown}:{bisect.bisect_right(starts, span.start)}"
 
 
 @dataclass(frozen=True)

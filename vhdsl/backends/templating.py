@@ -18,9 +18,29 @@ from markupsafe import Markup
 from vhdsl.backends.scene import mfstring, vrml_string
 
 
+#: What a template's ``x.name`` finds on a dict before its items (its methods).
+_DICT_ATTRIBUTES = frozenset(dir(dict))
+
+
+class _Environment(jinja2.Environment):
+    """jinja2's environment with one shortcut: ``x.name`` on a plain dict whose type
+    has no attribute ``name`` reads the item at once. jinja2 tries ``getattr`` first,
+    and on a dict that raises and catches an AttributeError for every lookup: eight
+    lookups per joint, 160,000 for 10,000 joints. The result is the same, since a
+    dict has no other attributes; a missing key still goes the usual way (undefined)."""
+
+    def getattr(self, obj, attribute):
+        if type(obj) is dict and attribute not in _DICT_ATTRIBUTES:
+            try:
+                return obj[attribute]
+            except KeyError:
+                pass
+        return super().getattr(obj, attribute)
+
+
 @lru_cache(maxsize=2)
 def environment(xml: bool) -> jinja2.Environment:
-    env = jinja2.Environment(
+    env = _Environment(
         loader=jinja2.PackageLoader("vhdsl.backends", "templates"),
         autoescape=xml,
         keep_trailing_newline=True,

@@ -62,16 +62,17 @@ LOA_PROFILES = {"hanim_loa1": 1, "hanim_loa2": 2, "hanim_loa3": 3, "hanim_loa4":
 def joint_limits(skeleton, joint) -> tuple[np.ndarray, np.ndarray] | None:
     """(llimit (3,), ulimit (3,)) about the joint's own x, y, z axes, or None when no
     rotation DOF of the joint is limited (see the module docstring)."""
-    lower = np.zeros(3)
-    upper = np.zeros(3)
+    lower = [0.0, 0.0, 0.0]
+    upper = [0.0, 0.0, 0.0]
     limited = False
-    for d in joint.dofs:
+    for d in joint.dofs:  # plain floats: a few numbers per joint, on every joint
         dof = skeleton.dofs[d]
         if dof.kind != "rotation":
             continue
-        axis = np.asarray(dof.axis, dtype=float)
-        k = int(np.argmax(np.abs(axis)))
-        if abs(abs(axis[k]) - 1.0) > 1e-12:
+        axis = [float(a) for a in dof.axis]
+        size = [abs(a) for a in axis]
+        k = size.index(max(size))  # the first largest component, as argmax
+        if abs(size[k] - 1.0) > 1e-12:
             return None  # not a coordinate axis: H-Anim's per-axis limits cannot say it
         lo, hi = dof.limits
         if axis[k] < 0:
@@ -79,7 +80,7 @@ def joint_limits(skeleton, joint) -> tuple[np.ndarray, np.ndarray] | None:
         limited |= math.isfinite(lo) or math.isfinite(hi)
         lower[k] = lo if math.isfinite(lo) else -math.pi
         upper[k] = hi if math.isfinite(hi) else math.pi
-    return (lower, upper) if limited else None
+    return (np.array(lower), np.array(upper)) if limited else None
 
 
 def hanim_name(kind: str, name: str, version: str, *, claims_loa: bool = False) -> str | None:
@@ -116,6 +117,9 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
     world = build_world(skeleton, motion_irs, sources=sources, options=options)
     fmt, where, bone = world.fmt, world.where, world.bone
     Q, c = rest_frames(skeleton)
+    # np.allclose(Q[j], I, atol=1e-12) for every joint at once: |Q - I| <= 1e-12 + 1e-5 |I|
+    eye = np.eye(3)
+    turned_frames = ~np.all(np.abs(Q - eye) <= 1e-12 + 1e-5 * eye, axis=(1, 2))
     order = {"joints": [], "segments": [], "sites": []}
     claims_loa = spec["has_loa"] and LOA_PROFILES.get(skeleton.profile or "", -1) >= 0
     written: set[str] = set()  # names already written: one H-Anim name, one element
@@ -145,7 +149,7 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
         limits = joint_limits(skeleton, j)
         limit_ctx = None
         if limits is not None:
-            turned = not np.allclose(Qj, np.eye(3), atol=1e-12)
+            turned = bool(turned_frames[index])
             limit_ctx = {
                 "lower": numbers.shortest(limits[0]),
                 "upper": numbers.shortest(limits[1]),

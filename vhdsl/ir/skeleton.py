@@ -286,8 +286,17 @@ class SkeletonIR:
         return self._plan.forward(q, qdot, chunk=chunk, rotations=rotations, layout=layout)
 
     def rest_pose(self) -> ForwardResult:
-        """Forward kinematics of q = 0 (one frame)."""
-        return self.forward(np.zeros(len(self.dofs)))
+        """Forward kinematics of q = 0 (one frame). Computed once per skeleton (which is
+        immutable) and shared, so its arrays are read-only: the back ends ask for it
+        several times (height, framing, rest frames), each an FK pass over every joint."""
+        return self._rest_pose
+
+    @cached_property
+    def _rest_pose(self) -> ForwardResult:
+        rest = self.forward(np.zeros(len(self.dofs)))
+        rest._positions.setflags(write=False)
+        rest._rotations.setflags(write=False)
+        return rest
 
     # ------------------------------------------------------------------ mass
     def rest_com(self) -> np.ndarray:
