@@ -9,6 +9,15 @@ long-lived objects grow by a quarter, and each one walks every object alive: on 
 back on after it; the few reference cycles the stage leaves behind are collected by
 the next collection after it. Nested uses are free; a collector already off (by the
 caller) stays off. Standard library only: every stage may use it.
+
+**One command.** A stage's objects are all new when the collector comes back on, so
+its first young collection walks every one of them (a second of a 5 MB `vhc check`).
+While a ``vhc`` command runs (:func:`one_command`, around every command but ``lsp``
+and ``view``, the servers), the end of a stage moves what is alive into the
+collector's permanent generation (:func:`gc.freeze`), which no collection walks. Those
+objects are still freed by reference counting; only the reference cycles among them
+wait, until the command ends and gives them back to the collector
+(:func:`gc.unfreeze`). A server never freezes: its edits would pile up their cycles.
 """
 
 from __future__ import annotations
@@ -16,6 +25,23 @@ from __future__ import annotations
 import gc
 from contextlib import contextmanager
 from typing import Iterator
+
+_freezing = False  # inside one_command(): freeze a stage's survivors at its end
+
+
+@contextmanager
+def one_command() -> Iterator[None]:
+    """One command of a process that runs commands (see the module docstring)."""
+    global _freezing
+    if _freezing:  # nested: the outer one gives the objects back
+        yield
+        return
+    _freezing = True
+    try:
+        yield
+    finally:
+        _freezing = False
+        gc.unfreeze()
 
 
 @contextmanager
@@ -28,7 +54,9 @@ def paused_gc() -> Iterator[None]:
     try:
         yield
     finally:
+        if _freezing:
+            gc.freeze()
         gc.enable()
 
 
-__all__ = ["paused_gc"]
+__all__ = ["one_command", "paused_gc"]

@@ -297,8 +297,15 @@ def main(argv: list[str] | None = None) -> int:
     # Numbers that overflow are reported as diagnostics by the stages; numpy's own
     # RuntimeWarnings would only repeat them on stderr, unformatted.
     warnings.simplefilter("ignore", RuntimeWarning)
+    from contextlib import nullcontext
+
+    from vhdsl.bulk import one_command
+
+    # The servers live on from edit to edit; every other command's objects are not
+    # walked by the collector between its stages (vhdsl.bulk).
     try:
-        return args.handler(args)
+        with nullcontext() if args.command in ("lsp", "view") else one_command():
+            return args.handler(args)
     except UsageError as error:
         sys.stderr.write(f"vhc: error: {error}\n")
         return EXIT_FAILURE

@@ -148,7 +148,10 @@ class Loader:
         if source is None:
             return None
         # A file from disk may come from the parse cache (text given in memory never does).
-        return self._load_source(resolved, source, None if is_foreign(source.path) else cache.parse(source))
+        # The collector stays paused from the parse to the end of the check (vhdsl.bulk):
+        # between two pauses the first allocation would scan the whole new AST.
+        with paused_gc():
+            return self._load_source(resolved, source, None if is_foreign(source.path) else cache.parse(source))
 
     @paused_gc()  # a big file's AST and model, built without full collections (vhdsl.bulk)
     def _load_source(self, resolved: Path, source: SourceFile, parsed=None) -> LoadedModule:
