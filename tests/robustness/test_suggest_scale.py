@@ -79,3 +79,25 @@ def test_many_misspelt_joints_in_a_big_skeleton_each_get_their_suggestion(tmp_pa
         wrong = d.message.split("`")[-2]  # "... has no joint `lmib_00010`"
         assert wrong.startswith("lmib_")
         assert d.help == f"did you mean `limb_{wrong[5:]}`?", (d.message, d.help)
+
+
+def test_a_name_no_candidate_is_near_in_length_makes_no_look_ups():
+    # One edit changes a length by at most one, two deletions by two: `missing_12345`
+    # (13 characters) cannot be near any of `e0`..`e19999` (2 to 6), so the index is
+    # not even consulted; a name of a length in range still finds its neighbour.
+    big = Suggester(f"e{i}" for i in range(20_000))
+
+    class Counting(dict):
+        gets = 0
+
+        def get(self, key, default=None):
+            Counting.gets += 1
+            return super().get(key, default)
+
+    big._deletions = Counting(big._index())
+    for name in ("missing_12345", "e1234567890", "parent_of_e1"):
+        assert big.suggest(name) == ""
+    assert Counting.gets == 0
+    assert "`e1234`" in big.suggest("e1234x")
+    assert "`e12345`" in big.suggest("e1x2345")  # one extra character
+    assert Counting.gets > 0

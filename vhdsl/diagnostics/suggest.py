@@ -13,7 +13,9 @@ edits away, in at most (length²) dictionary look-ups whatever the size of the p
 only those few are ranked by difflib. So 10,000 misspelt names against
 100,000 joints cost about 10,000 × 60 look-ups, not 10⁹ comparisons. The index is
 built on the first suggestion, so a file with no unknown name never pays for it. A
-name further from every candidate of a big pool gets no suggestion.
+name further from every candidate of a big pool gets no suggestion, and a name that
+no candidate is near in length (an edit changes a length by one) is not looked up at
+all: 100,000 unknown parents `missingN` among joints `eN` cost nothing each.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ class Suggester:
         self.pool = sorted(set(candidates))
         self._lowered: dict[str, str] | None = None
         self._deletions: dict[str, list[str]] | None = None
+        self._lengths: frozenset[int] | None = None
 
     @property
     def lowered(self) -> dict[str, str]:
@@ -57,10 +60,21 @@ class Suggester:
         small, else those the deletion index finds (see the module docstring)."""
         if len(self.pool) <= MAX_COMPARED or not name:
             return self.pool
+        if self._lengths is None:
+            self._lengths = frozenset(map(len, self.pool))
+        # What the look-ups can find, by length: a candidate filed under `name` or one
+        # of its one-deletions is 1 shorter to 1 longer; under a two-deletion, 2 or 1
+        # shorter. With no candidate of such a length (`missing123` among `e1`..`e9999`)
+        # the look-ups are skipped: they would find nothing.
+        n, lengths = len(name), self._lengths
+        one_edit = n - 1 in lengths or n in lengths or n + 1 in lengths
+        two_edits = len(name) <= LONG_NAME and (n - 2 in lengths or n - 1 in lengths)
+        if not one_edit and not two_edits:
+            return []
         index = self._index()
         shorter = [name[:i] + name[i + 1 :] for i in range(len(name))]
-        found = {c: None for v in [name, *shorter] for c in index.get(v, ())}
-        if not found and len(name) <= LONG_NAME:
+        found = {c: None for v in [name, *shorter] for c in index.get(v, ())} if one_edit else {}
+        if not found and two_edits:
             # nothing one edit away: try two deletions from the name
             found = {c: None for v in shorter for i in range(len(v)) for c in index.get(v[:i] + v[i + 1 :], ())}
         return sorted(found)
