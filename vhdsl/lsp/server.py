@@ -20,7 +20,9 @@ every request does while an analysis runs); a document's first outline, which ha
 previous one, is prepared by the worker before the diagnostics go out. Those two are
 kept in wire form, their JSON made once (:mod:`.wire`), so the event loop never
 converts a thousand symbols per request. Diagnostics in other files (a module the
-document uses) are published to those files and cleared when they go away.
+document uses) are published to those files and cleared when they go away. The
+worker's first job, queued before the client's first message is read, is a warm-up
+(:func:`warm_up`), so a document opened later does not pay the stages' imports.
 """
 
 from __future__ import annotations
