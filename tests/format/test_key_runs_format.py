@@ -107,3 +107,36 @@ def test_the_meaning_check_takes_runs_split_otherwise_to_the_nodes():
     assert same_ast(a, b) and a == b
     two[3] = two[3].replace("4 deg", "5 deg")
     assert not same_ast(a, module("".join(f"  {k}\n" for k in two)))
+
+
+GAPS_BETWEEN_KEYS = ["\n", "\n", "\n\n", " // after\n", "\n  // own line\n", "\n\n  // own line\n\n", " /* b */\n", "\n  /* a */ /* b */\n", "\n  /* two\n lines */\n", "\n// one\n// two\n", " // t\n\n", "\n\n\n"]
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_runs_with_comments_between_keys_print_as_the_nodes_do(seed, monkeypatch):
+    """Comments between keys (at a key's end, on lines of their own, with blank lines
+    around them) are placed by print_KeyRun as the node path places them, keys over
+    several lines (odd seeds) are laid out as print_KeyDecl lays them out, and every
+    key is still printed from the columns."""
+    rng = random.Random(1000 + seed)
+    lines = ["motion m of S {\n  duration 10 s\n  // before the keys\n"]
+    for k in range(150):
+        cells = [f"{dof} = {rng.choice(['', '-'])}{rng.choice(['1', '2.5', '10', '.5'])} {rng.choice(['deg', 'rad', 'cm'])}" for dof in rng.sample(DOFS, rng.randint(1, 3))]
+        if seed % 2 and rng.random() < 0.4:  # over several lines, as benchmarks/lsp.py writes keys
+            body = "".join(cell + (rng.choice([";\n        ", "; "]) if i < len(cells) - 1 else rng.choice(["", ";"])) for i, cell in enumerate(cells))
+            opening = rng.choice([" ", "\n        "])
+            lines.append(f"  key {k * 0.05:.2f} s {{{opening}{body}\n  }}" + rng.choice(GAPS_BETWEEN_KEYS))
+        else:
+            lines.append(f"  key {k * 0.05:.2f} s {{ {'; '.join(cells)} }}" + rng.choice(GAPS_BETWEEN_KEYS))
+    lines.append("  // after the keys\n}\n")
+    text = SKELETON + "".join(lines)
+    printed = []
+    original = _Printer.print_KeyRun
+    monkeypatch.setattr(_Printer, "print_KeyRun", lambda self, run, indent: printed.append(len(run)) or original(self, run, indent))
+    with_runs = format_text(text)
+    assert check_equivalent(SourceFile("t.vh", text), with_runs) is None
+    assert sum(printed) == 150
+    monkeypatch.undo()
+    per_key(monkeypatch)
+    assert with_runs == format_text(text)
+    assert with_runs.count("//") == text.count("//") and with_runs.count("/*") == text.count("/*")

@@ -648,20 +648,20 @@ class _Printer:
     # ------------------------------------------------------------------ keys
     def runs_print_alone(self, items) -> bool:
         """Whether every run of simple keys among a motion's ``items`` can be printed
-        from its columns by :meth:`print_KeyRun`: no comment inside the run, each key
-        on one line with at least one assignment (so every key is a row of a key
-        table), and no key beside the run (whose table would take the run's rows in)."""
+        from its columns by :meth:`print_KeyRun`: no comment inside a key (between
+        keys they may be), every key with at least one assignment, and no key beside
+        the run (whose table would take the run's rows in)."""
         for index, item in enumerate(items):
             if type(item) is not KeyRun:
                 continue
             if any(isinstance(other, ast.KeyDecl) for other in items[max(index - 1, 0) : index] + items[index + 1 : index + 2]):
                 return False
             start, end = item.base, item.base + len(item.text)
-            if self.open_comments(start, end) or (np.diff(item.first) == 0).any():
+            if (np.diff(item.first) == 0).any():
                 return False
-            breaks = self.breaks(start, end)
-            inside = np.searchsorted(item.starts, breaks, side="right") - 1
-            if (breaks < item.ends[inside]).any():
+            found = np.array([self.comments[i].start for i in self.open_comments(start, end)], dtype=np.int64)
+            inside = np.searchsorted(item.starts, found, side="right") - 1
+            if (found < item.ends[inside]).any():  # a comment inside a key
                 return False
         return True
 
@@ -670,10 +670,12 @@ class _Printer:
         return np.flatnonzero(np.frombuffer(self.data, dtype=np.uint8, count=end - start, offset=start) == 10) + start
 
     def print_KeyRun(self, run: KeyRun, indent: int) -> Line:
-        """A run of one-line keys (:meth:`runs_print_alone`) from its columns, as
-        :meth:`plan_key_tables` and :meth:`print_KeyDecl` lay out their nodes: a
-        table per block of keys on consecutive lines, a blank line where the user
-        left one."""
+        """A run of keys (:meth:`runs_print_alone`) from its columns, as
+        :meth:`plan_key_tables`, :meth:`print_KeyDecl` and :meth:`block` lay out
+        their nodes: a table per block of one-line keys on consecutive lines, a key
+        written over several lines on as many (its assignments broken where the
+        source breaks them), the comments between keys and the user's blank lines
+        kept."""
         text, base = run.text, run.base
         breaks = self.breaks(base, base + len(text))
         gaps = np.searchsorted(breaks, run.starts[1:]) - np.searchsorted(breaks, run.ends[:-1])
@@ -689,11 +691,42 @@ class _Printer:
             for target, sign, n0, n1, u in zip(targets, signs, run.numbers[:, 0].tolist(), run.numbers[:, 1].tolist(), run.units.tolist())
         ]
         first = run.first.tolist()
-        tables = [0, *(np.flatnonzero(gaps >= 2) + 1).tolist(), len(run)]
+        ends, starts = run.ends.tolist(), run.starts.tolist()
+        # The comments between keys (none is inside one: runs_print_alone), by gap; a
+        # table ends where joins_table ends one: at a blank line, or at a comment
+        # after a line break (a comment on its own line).
+        blank = gaps >= 2
+        # A key over several lines is printed on its own, as print_KeyDecl does.
+        inside = np.searchsorted(run.starts, breaks, side="right") - 1
+        multi = np.zeros(len(run), dtype=bool)
+        multi[inside[breaks < run.ends[inside]]] = True
+        split = blank | multi[:-1] | multi[1:]
+        blank = blank.tolist()
+        if multi.any():
+            pairs = np.searchsorted(breaks, run.spans[1:, 0]) > np.searchsorted(breaks, run.spans[:-1, 1])
+            broken = np.append(pairs, False).tolist()  # a line break after assignment i (within its key)
+        comments: dict[int, list[int]] = {}
+        for index in self.open_comments(base, base + len(text)):
+            g = bisect.bisect_right(starts, self.comments[index].start) - 1
+            comments.setdefault(g, []).append(index)
+        for g, indices in comments.items():
+            position = ends[g]
+            for index in indices:
+                if self.line_break(position, self.comments[index].start):
+                    split[g] = True
+                    break
+                position = self.comments[index].end
+        tables = [0, *(np.flatnonzero(split) + 1).tolist(), len(run)]
         line = None
+        multi = multi.tolist()
         for top, bottom in zip(tables[:-1], tables[1:]):
-            if top:
-                self.blank()
+            if multi[top]:
+                line = self.key_lines(times[top], cells, broken, first[top], first[top + 1], indent)
+                if top in comments:
+                    self.between_keys(line, ends[top], starts[top + 1], comments[top], indent)
+                elif top + 1 < len(run) and blank[top]:
+                    self.blank()
+                continue
             rows = [cells[first[k] : first[k + 1]] for k in range(top, bottom)]
             for row in rows:
                 for i in range(len(row) - 1):
@@ -706,7 +739,43 @@ class _Printer:
             for k, row in zip(range(top, bottom), rows):
                 body = " ".join([cell.ljust(widths[i]) for i, cell in enumerate(row[:-1])] + row[-1:])
                 line = self.emit(Line(indent, f"key {times[k].ljust(time_width)} {{ {body} }}"))
+                if k in comments:
+                    self.between_keys(line, ends[k], starts[k + 1], comments[k], indent)
+                elif k + 1 < len(run) and blank[k]:
+                    self.blank()
         return line
+
+    def key_lines(self, time: str, cells: list[str], broken: list[bool], a0: int, a1: int, indent: int) -> Line:
+        """A key written over several lines, from its assignments' texts ``cells[a0:a1]``
+        (``broken[i]``: the source breaks the line after assignment ``i``), as
+        :meth:`print_KeyDecl` prints it: `key T {`, the assignments on the lines the
+        source gives them, `;` between them, then `}`."""
+        self.emit(Line(indent, f"key {time} {{"))
+        current = []
+        for i in range(a0, a1):
+            current.append(cells[i])
+            if i == a1 - 1 or broken[i]:
+                self.emit(Line(indent + INDENT, "; ".join(current) + (";" if i < a1 - 1 else "")))
+                current = []
+        return self.emit(Line(indent, "}"))
+
+    def between_keys(self, line: Line, end: int, start: int, indices, indent: int) -> None:
+        """The gap between two keys of a run, from the end ``end`` of the one printed
+        as ``line`` to the start ``start`` of the next, as :meth:`block` places it: a
+        comment on the key's line trails it, one on a line of its own keeps its line
+        (after a blank line where the user left one), and a blank line before the next
+        key where there is one."""
+        for index in indices:
+            comment = self.take(index)
+            if not self.line_break(end, comment.start):
+                line.attach(comment.text)
+            else:
+                if self.blank_between(end, comment.start):
+                    self.blank()
+                line = self.emit(Line(indent, comment.text, comment=True))
+            end = comment.end
+        if self.blank_between(end, start):
+            self.blank()
 
     def key_is_one_line(self, node: ast.KeyDecl) -> bool:
         open_brace = self.find_code(b"{", self.end_of(node.time))
