@@ -101,3 +101,32 @@ def test_a_name_no_candidate_is_near_in_length_makes_no_look_ups():
     assert "`e1234`" in big.suggest("e1234x")
     assert "`e12345`" in big.suggest("e1x2345")  # one extra character
     assert Counting.gets > 0
+
+
+def _deletions(word: str, k: int) -> set[str]:
+    """Every string ``word`` becomes with exactly ``k`` characters deleted (brute force)."""
+    words = {word}
+    for _ in range(k):
+        words = {w[:i] + w[i + 1 :] for w in words for i in range(len(w))}
+    return words
+
+
+def test_the_index_finds_what_the_deletion_neighbourhoods_define():
+    # The expectation is computed pairwise from the definition in the module
+    # docstring, not through the index: a candidate is near when a name with at most
+    # one deletion equals the candidate with at most one; failing any, two deletions.
+    rng = random.Random(3)
+    letters = "abcd_"
+    pool = sorted({"".join(rng.choice(letters) for _ in range(rng.randint(1, 7))) for _ in range(900)})
+    big = Suggester(pool)
+    assert len(big.pool) > suggest.MAX_COMPARED
+    near = {c: {c} | _deletions(c, 1) for c in pool}
+    for _ in range(400):
+        name = "".join(rng.choice(letters) for _ in range(rng.randint(1, 12)))
+        one = {name} | _deletions(name, 1)
+        expected = [c for c in pool if one & near[c]]
+        if not expected and len(name) <= suggest.LONG_NAME:
+            two = _deletions(name, 2)
+            expected = [c for c in pool if two & near[c]]
+        assert big.nearby(name) == expected, name
+

@@ -21,6 +21,7 @@ all: 100,000 unknown parents `missingN` among joints `eN` cost nothing each.
 from __future__ import annotations
 
 import difflib
+from itertools import combinations
 from typing import Iterable
 
 #: Pools up to this size are compared whole; bigger ones go through the index.
@@ -75,13 +76,16 @@ class Suggester:
         shorter = [name[:i] + name[i + 1 :] for i in range(len(name))]
         found = {c: None for v in [name, *shorter] for c in index.get(v, ())} if one_edit else {}
         if not found and two_edits:
-            # nothing one edit away: try two deletions from the name
-            found = {c: None for v in shorter for i in range(len(v)) for c in index.get(v[:i] + v[i + 1 :], ())}
+            # nothing one edit away: try two deletions from the name, each pair of
+            # positions once (n(n-1)/2 look-ups; the set found is the same either way)
+            found = {c: None for i, j in combinations(range(n), 2) for c in index.get(name[:i] + name[i + 1 : j] + name[j + 1 :], ())}
         return sorted(found)
 
     def suggest(self, name: str) -> str:
         """A help line suggesting the closest candidate(s), or "" when none is close."""
-        close = difflib.get_close_matches(name, self.nearby(name), n=3, cutoff=0.6)
+        nearby = self.nearby(name)
+        # difflib indexes ``name`` even for no candidate: skip it when there is none
+        close = difflib.get_close_matches(name, nearby, n=3, cutoff=0.6) if nearby else []
         if not close and name.lower() in self.lowered:
             close = [self.lowered[name.lower()]]
         if not close:
