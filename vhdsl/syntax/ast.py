@@ -9,7 +9,11 @@ The AST is syntax only: quantities keep the unit the user wrote, names are not y
 resolved. :mod:`vhdsl.semantic` turns it into a checked model in SI units.
 """
 
-from __future__ import annotations
+# No ``from __future__ import annotations`` here: pydantic evaluates every string
+# annotation of every class when the class is made (a compile and an eval each), and
+# that was a quarter of the classes' cost at import; written as objects, the
+# annotations are evaluated once, by Python, as the module runs. Forward references
+# (``"MotionExpr"``) stay strings and resolve on a class's first validation.
 
 import sys
 import threading
