@@ -43,18 +43,25 @@ def child_nodes(node: ast.Node) -> list[ast.Node]:
     return out
 
 
+#: Field value types compared with ``!=`` at once when both sides have the same one
+#: (most fields: names, units, numbers, absent options), rather than pushed.
+_SCALARS = frozenset({str, float, int, bool, type(None)})
+
+
 def same_ast(a, b) -> bool:
     """Whether ``a`` and ``b`` (nodes, lists of them, or field values) are equal as
     ``==`` on nodes defines it: same node types, equal fields, spans aside; arrays
     equal in shape and values."""
     stack = [(a, b)]
     pop, push = stack.pop, stack.append
+    scalars, names_of = _SCALARS, _NAMES
     while stack:
         x, y = pop()
         if isinstance(x, ast.Node):
-            if type(x) is not type(y):
+            kind = type(x)
+            if kind is not type(y):
                 return False
-            if type(x) is ast.MotionDecl and "items" not in x.__dict__ and "items" not in y.__dict__:
+            if kind is ast.MotionDecl and "items" not in x.__dict__ and "items" not in y.__dict__:
                 # Runs of simple keys at the same places, of the same sizes, compare
                 # by their columns; any other layout of runs is compared node by node.
                 xs, ys = ast.motion_items(x), ast.motion_items(y)
@@ -68,9 +75,17 @@ def same_ast(a, b) -> bool:
                     push((x.name, y.name))
                     push((x.skeleton, y.skeleton))
                     continue
-            dx, dy = ast.node_dict(x), ast.node_dict(y)
-            for name in field_names(type(x)):
-                push((dx[name], dy[name]))
+            # a MotionDecl's stored key runs are built into its items first
+            dx = ast.node_dict(x) if kind is ast.MotionDecl else x.__dict__
+            dy = ast.node_dict(y) if kind is ast.MotionDecl else y.__dict__
+            names = names_of.get(kind) or field_names(kind)
+            for name in names:
+                u, v = dx[name], dy[name]
+                if type(u) is type(v) and type(u) in scalars:
+                    if u != v:
+                        return False
+                else:
+                    push((u, v))
         elif isinstance(x, list):
             if not isinstance(y, list) or len(x) != len(y):
                 return False

@@ -180,6 +180,8 @@ _KEYS = (ast.KeyDecl, KeyRun)
 #: Statements whose grammar ends with their own ``}``: their span ends there (the
 #: printer's :meth:`_Printer.compound` and keys rely on it too).
 _BRACED = (ast.KeyDecl, ast.JointDecl, ast.SegmentDecl, ast.SkeletonDecl, ast.MotionDecl)
+_BRACED_TYPES = frozenset(_BRACED)
+_EXPRESSIONS = frozenset({ast.Quantity, ast.NameRef, ast.BinOp, ast.Neg})
 
 
 _LONE_CR = re.compile(rb"\r(?!\n)")
@@ -244,9 +246,15 @@ class _Printer:
 
     def open_comments(self, start: int, end: int) -> list[int]:
         """Indices of the comments not yet placed that start in ``[start, end)``."""
-        first = bisect.bisect_left(self.starts, start)
-        last = bisect.bisect_left(self.starts, end)
-        return [i for i in range(first, last) if not self.claimed[i]]
+        starts = self.starts
+        if not starts:  # asked once per statement and gap: most files have few comments
+            return []
+        first = bisect.bisect_left(starts, start)
+        last = bisect.bisect_left(starts, end, first)
+        if first == last:
+            return []
+        claimed = self.claimed
+        return [i for i in range(first, last) if not claimed[i]]
 
     def take(self, index: int) -> Comment:
         if self.claimed[index]:
@@ -260,31 +268,43 @@ class _Printer:
         user wrote around it (the AST drops them, and a node's span may stop short of
         a closing one)."""
         key = id(expr)
-        if key in self._extents:
-            return self._extents[key]
-        if isinstance(expr, ast.BinOp):
+        found = self._extents.get(key)
+        if found is not None:
+            return found
+        kind = type(expr)  # every node class derives from Node directly: no subclasses
+        if kind is ast.BinOp:
             start, end = self.extent(expr.left)[0], self.extent(expr.right)[1]
-        elif isinstance(expr, ast.Neg):
+        elif kind is ast.Neg:
             start, end = expr.span.start, self.extent(expr.operand)[1]
         else:
             start, end = expr.span.start, expr.span.end
         parens = 0
-        while True:
-            before, after = self.prev_code(start), self.next_code(end)
-            if before is None or after is None or self.data[before] != 0x28 or self.data[after] != 0x29:
+        data, mask, n = self.data, self.mask, len(self.mask)
+        while True:  # prev_code(start) is "(" and next_code(end) is ")": one more pair
+            before = start - 1
+            while before >= 0 and mask[before]:
+                before -= 1
+            if before < 0 or data[before] != 0x28:
+                break
+            after = end
+            while after < n and mask[after]:
+                after += 1
+            if after >= n or data[after] != 0x29:
                 break
             start, end, parens = before, after + 1, parens + 1
-        self._extents[key] = (start, end, parens)
-        return start, end, parens
+        found = self._extents[key] = (start, end, parens)
+        return found
 
     def end_of(self, node) -> int:
         """The byte after the last character of ``node``, closing parentheses included."""
         key = id(node)
-        if key in self._ends:
-            return self._ends[key]
-        if isinstance(node, (ast.Quantity, ast.NameRef, ast.BinOp, ast.Neg)):
+        end = self._ends.get(key)
+        if end is not None:
+            return end
+        kind = type(node)
+        if kind in _EXPRESSIONS:
             end = self.extent(node)[1]
-        elif isinstance(node, _BRACED) or type(node) is KeyRun:
+        elif kind in _BRACED_TYPES or kind is KeyRun:
             end = node.span.end  # its own closing `}` ends it: nothing inside reaches past
         else:
             start, end = node.span.start, node.span.end
@@ -332,6 +352,8 @@ class _Printer:
         def gap(upto: int, wanted: str | None) -> str | None:
             """Place the comments before ``upto``; return the blank line still owed."""
             indices = self.open_comments(state["end"], upto)
+            if not indices:  # the usual case, the same as below with no comment
+                return None if wanted is None or self.blank_between(state["end"], upto) else wanted
             edges = [state["end"]] + [p for i in indices for p in (self.comments[i].start, self.comments[i].end)] + [upto]
             if any(self.blank_between(a, b) for a, b in zip(edges[::2], edges[1::2])):
                 wanted = None  # the user's blank lines are kept, and none is added
@@ -863,24 +885,27 @@ class _Printer:
         return self.vector(target)
 
     def vector(self, vector: ast.Vector) -> str:
-        text = "(" + ", ".join(self.expr(c) for c in vector.components) + ")"
+        text = "(" + ", ".join([self.expr(c) for c in vector.components]) + ")"
         return text + (f" {vector.unit}" if vector.unit else "")
 
     def number(self, quantity: ast.Quantity) -> str:
         """The number exactly as written; a repr only for a node built in code."""
         match = _NUMBER.match(self.data, quantity.span.start)
-        if match and float(match.group()) == quantity.value:
-            return match.group().decode("ascii")
+        if match:
+            written = match.group()
+            if float(written) == quantity.value:
+                return written.decode("ascii")
         return repr(quantity.value)
 
     def expr(self, node, need_parens: bool = False) -> str:
         """An expression with the parentheses the user wrote (one pair at most) or the
         grammar needs."""
-        if isinstance(node, ast.Quantity):
-            text = self.number(node) + (f" {node.unit}" if node.unit else "")
-        elif isinstance(node, ast.NameRef):
+        kind = type(node)
+        if kind is ast.Quantity:
+            text = self.number(node) + (" " + node.unit if node.unit else "")
+        elif kind is ast.NameRef:
             text = node.name
-        elif isinstance(node, ast.Neg):
+        elif kind is ast.Neg:
             text = "-" + self.expr(node.operand, isinstance(node.operand, (ast.BinOp, ast.Neg)))
         else:
             precedence = _PRECEDENCE[node.op]

@@ -224,9 +224,35 @@ def out_of_range(value: Value) -> str:
     return f"{kind_name(value.dim)} of magnitude at most {bound:g}{' ' + unit if unit else ''}"
 
 
+#: unit -> (SI factor, dim, largest magnitude or None), for :func:`evaluate`'s fast path.
+_FIXED = {unit: (factor, dim, MAX_MAGNITUDE.get(dim)) for unit, (factor, dim) in UNITS.items()}
+_PLAIN_BOUND = MAX_MAGNITUDE[NONE]
+
+
 def evaluate(node, scope: Scope) -> Value:
     """Fold ``node`` to a Value; raises EvalError with a diagnostic on failure: VH112
     for a value that is not finite or beyond :data:`MAX_MAGNITUDE`."""
+    if type(node) is ast.Quantity:
+        # Most expressions are one number with a fixed unit or none: the same value as
+        # the general path below, without its calls (a 50 MB file has millions). Any
+        # problem goes the general way, which reports it.
+        unit = node.unit
+        if unit is None:
+            si = node.value
+            if math.isfinite(si) and abs(si) <= _PLAIN_BOUND:
+                return Value(si, NONE)
+        elif unit in _FIXED:
+            factor, dim, bound = _FIXED[unit]
+            si = node.value * factor
+            if math.isfinite(si) and (bound is None or abs(si) <= bound):
+                return Value(si, dim)
+        elif unit in RELATIVE_UNITS:  # H, BM: a fraction of a parameter of that kind
+            param, dim = RELATIVE_UNITS[unit]
+            base = scope.params.get(param)
+            if base is not None and base.dim == dim:
+                si, bound = node.value * base.si, MAX_MAGNITUDE.get(dim)
+                if math.isfinite(si) and (bound is None or abs(si) <= bound):
+                    return Value(si, dim)
     value = _eval(node, scope)
     if not math.isfinite(value.si):
         raise EvalError(_bad("VH112", "this value is not a finite number", node, help="the number is too large (or the expression overflows); give a finite value"))
