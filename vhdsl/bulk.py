@@ -7,17 +7,20 @@ long-lived objects grow by a quarter, and each one walks every object alive: on 
 38 MB input that was 40 % of `vhc check`'s CPU time, and none of it freed anything.
 :func:`paused_gc` switches the collector off for one such stage (of one file) and
 back on after it; the few reference cycles the stage leaves behind are collected by
-the next collection after it. Nested uses are free; a collector already off (by the
+the next full collection. Nested uses are free; a collector already off (by the
 caller) stays off. Standard library only: every stage may use it.
 
-**One command.** A stage's objects are all new when the collector comes back on, so
-its first young collection walks every one of them (a second of a 5 MB `vhc check`).
-While a ``vhc`` command runs (:func:`one_command`, around every command but ``lsp``
-and ``view``, the servers), the end of a stage moves what is alive into the
-collector's permanent generation (:func:`gc.freeze`), which no collection walks. Those
-objects are still freed by reference counting; only the reference cycles among them
-wait, until the command ends and gives them back to the collector
-(:func:`gc.unfreeze`). A server never freezes: its edits would pile up their cycles.
+**After a stage.** A stage's objects are all new when the collector comes back on, so
+its first young collection would walk every one of them (a second of a 5 MB `vhc
+check`) and promote them to be walked again. The end of a stage moves them instead
+(:func:`gc.freeze`, two list splices): into the oldest generation (then
+:func:`gc.unfreeze`), which only a full collection walks; or, while a ``vhc`` command
+runs (:func:`one_command`, around every command but the servers ``lsp`` and
+``view``), into the permanent generation, which no collection walks, until the
+command ends and gives them back. Frozen objects are still freed by reference
+counting; only reference cycles among them wait for the collector. A process whose
+own code froze objects (a pre-fork server) is left alone: nothing is moved, since
+unfreezing would release its objects too.
 """
 
 from __future__ import annotations
@@ -33,7 +36,7 @@ _freezing = False  # inside one_command(): freeze a stage's survivors at its end
 def one_command() -> Iterator[None]:
     """One command of a process that runs commands (see the module docstring)."""
     global _freezing
-    if _freezing:  # nested: the outer one gives the objects back
+    if _freezing or gc.get_freeze_count():  # nested, or someone else's frozen objects
         yield
         return
     _freezing = True
@@ -54,8 +57,15 @@ def paused_gc() -> Iterator[None]:
     try:
         yield
     finally:
+        # What the stage built goes straight past the young generations: frozen for the
+        # rest of a command, else into the oldest generation (freeze, then unfreeze:
+        # two list splices), where only a full collection walks it, rather than being
+        # walked by the next young collection and again as it is promoted.
         if _freezing:
             gc.freeze()
+        elif not gc.get_freeze_count():
+            gc.freeze()
+            gc.unfreeze()
         gc.enable()
 
 

@@ -24,12 +24,27 @@ def test_inside_a_command_a_stage_freezes_its_survivors_until_the_command_ends()
     assert gc.isenabled()
 
 
-def test_outside_a_command_a_stage_freezes_nothing():
+def test_outside_a_command_a_stage_puts_its_survivors_in_the_oldest_generation():
     gc.unfreeze()
     with paused_gc():
         survivors = [[i] for i in range(5_000)]
-    assert survivors and gc.get_freeze_count() == 0
+        marker = survivors[-1]
+    assert gc.get_freeze_count() == 0  # nothing stays frozen
     assert gc.isenabled()
+    assert any(o is marker for o in gc.get_objects(generation=2))  # not walked young
+
+
+def test_objects_frozen_by_someone_else_stay_frozen():
+    keep = [[i] for i in range(1_000)]
+    gc.freeze()
+    try:
+        frozen = gc.get_freeze_count()
+        with one_command():
+            with paused_gc():
+                more = [[i] for i in range(1_000)]
+        assert keep and more and gc.get_freeze_count() == frozen
+    finally:
+        gc.unfreeze()
 
 
 def test_a_collector_switched_off_by_the_caller_stays_off():
