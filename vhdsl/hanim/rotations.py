@@ -75,6 +75,17 @@ def about_axes(matrices: np.ndarray, axes: tuple[int, ...]) -> tuple[np.ndarray,
     return angles, np.abs(made - m).reshape(len(m), -1).max(axis=1) if len(m) else np.zeros(0)
 
 
+def axis_turns(axis: int, angles: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) rotations by ``angles`` (rad) about coordinate axis ``axis`` (0, 1, 2),
+    built from cos and sin directly (the importers' Euler compositions)."""
+    c, s = np.cos(angles), np.sin(angles)
+    out = np.zeros((len(angles), 3, 3))
+    i, k = (axis + 1) % 3, (axis + 2) % 3
+    out[:, axis, axis] = 1.0
+    out[:, i, i], out[:, i, k], out[:, k, i], out[:, k, k] = c, -s, s, c
+    return out
+
+
 def _about(axis: int, angles: np.ndarray) -> np.ndarray:
     v = np.zeros((len(angles), 4))
     v[:, axis] = 1.0

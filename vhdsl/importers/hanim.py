@@ -47,7 +47,7 @@ import numpy as np
 
 from vhdsl import hanim
 from vhdsl.diagnostics import Diagnostic, diagnostic
-from vhdsl.hanim.rotations import about_axes, axis_angle_matrices, euler, quaternion
+from vhdsl.hanim.rotations import about_axes, axis_angle_matrices, axis_turns, euler, quaternion
 from vhdsl.importers import hanim_limits
 from vhdsl.importers.hanim_scene import Element, X3DError
 from vhdsl.source import SourceFile, Span
@@ -476,7 +476,7 @@ class _Reader:
             if turns:
                 rotation = np.broadcast_to(np.eye(3), (len(frames), 3, 3)).copy()
                 for c, col in turns:  # composed in the listed order: R = R1 · R2 · R3
-                    rotation = rotation @ _axis_turns(CHANNELS[c], np.radians(frames[:, col]))
+                    rotation = rotation @ axis_turns(CHANNELS[c], np.radians(frames[:, col]))
             if moves:
                 position = np.zeros((len(frames), 3))
                 given = _floats(plan.joints[j].element, "translation", [0, 0, 0], 3)
@@ -621,16 +621,6 @@ class _Reader:
 WRAP = 1e-6  # of the cycle: where a loop that jumps at its wrap turns back instead
 #: HAnimMotion channel names -> the axis (0, 1, 2) they turn about or move along
 CHANNELS = {"Xrotation": 0, "Yrotation": 1, "Zrotation": 2, "Xposition": 0, "Yposition": 1, "Zposition": 2}
-
-
-def _axis_turns(axis: int, angles: np.ndarray) -> np.ndarray:
-    """(N, 3, 3) rotations by ``angles`` (rad) about coordinate axis ``axis``."""
-    c, s = np.cos(angles), np.sin(angles)
-    out = np.zeros((len(angles), 3, 3))
-    i, k = (axis + 1) % 3, (axis + 2) % 3
-    out[:, axis, axis] = 1.0
-    out[:, i, i], out[:, i, k], out[:, k, i], out[:, k, k] = c, -s, s, c
-    return out
 
 
 def _texts(values: np.ndarray) -> list:

@@ -24,7 +24,7 @@ import re
 
 import numpy as np
 
-from vhdsl.hanim.rotations import about_axes, euler
+from vhdsl.hanim.rotations import about_axes, axis_turns, euler
 
 STEPS = 12  # Gauss-Newton steps: the start is within a few rounding errors of the answer
 DAMPING = 1e-12  # keeps the step finite at exact gimbal lock (a rank-2 Jacobian)
@@ -67,7 +67,7 @@ def turns_about(axes: tuple[int, ...], angles: np.ndarray) -> np.ndarray:
     """(N, 3, 3): R = R_axes[0](angles[:, 0]) · R_axes[1](angles[:, 1]) · ..."""
     out = np.broadcast_to(np.eye(3), (len(angles), 3, 3)).copy()
     for n, axis in enumerate(axes):
-        out = out @ _about(axis, angles[:, n])
+        out = out @ axis_turns(axis, angles[:, n])
     return out
 
 
@@ -168,7 +168,7 @@ def _refine(turns: np.ndarray, axes, angles: np.ndarray, lo: np.ndarray, hi: np.
         columns = [None] * n
         for m in range(n - 1, -1, -1):  # (R_{m+1} ... R_n)ᵀ e_axis
             columns[m] = after[:, axes[m], :]
-            after = _about(axes[m], theta[:, m]) @ after
+            after = axis_turns(axes[m], theta[:, m]) @ after
         J = np.stack(columns, axis=2)  # (K, 3, n)
         r = _log(after.transpose(0, 2, 1) @ target)
         gradient = (J.transpose(0, 2, 1) @ r[..., None])[..., 0]
@@ -212,15 +212,6 @@ def _log(e: np.ndarray) -> np.ndarray:
     angle = np.arctan2(s, 0.5 * (np.trace(e, axis1=1, axis2=2) - 1.0))
     scale = np.where(s > 1e-300, angle / np.maximum(s, 1e-300), 1.0)
     return v * np.minimum(scale, 10.0)[:, None]
-
-
-def _about(axis: int, angles: np.ndarray) -> np.ndarray:
-    c, s = np.cos(angles), np.sin(angles)
-    out = np.zeros((len(angles), 3, 3))
-    i, k = (axis + 1) % 3, (axis + 2) % 3
-    out[:, axis, axis] = 1.0
-    out[:, i, i], out[:, i, k], out[:, k, i], out[:, k, k] = c, -s, s, c
-    return out
 
 
 __all__ = ["beyond", "distance", "inside", "rounding", "tolerance", "turns_about"]

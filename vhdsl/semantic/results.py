@@ -199,7 +199,9 @@ def store(path: str, params, options, probes: Probes, diagnostics, sources) -> N
         with open(temporary, "wb") as f:
             pickle.dump((k, probes.seen, list(diagnostics), kept), f, protocol=pickle.HIGHEST_PROTOCOL)
         os.replace(temporary, where / f"check-{k}{SUFFIX}")
-        _prune(where)
+        from vhdsl.syntax.cache import prune
+
+        prune(where, SUFFIX, MAX_ENTRIES)
     except Exception:  # a read-only home, a full disk: no entry, same answer
         if temporary is not None:
             try:
@@ -216,13 +218,3 @@ def _paths(d):
             yield label.span.path
 
 
-def _prune(where: Path) -> None:
-    entries = [e for e in os.scandir(where) if e.name.endswith(SUFFIX)]
-    if len(entries) <= MAX_ENTRIES:
-        return
-    entries.sort(key=lambda e: e.stat().st_mtime_ns)
-    for e in entries[: len(entries) - MAX_ENTRIES * 3 // 4]:
-        try:
-            os.unlink(e.path)
-        except OSError:
-            pass

@@ -149,7 +149,7 @@ def _write(folder: Path, entry: Path, k: str, module) -> None:
         with open(temporary, "wb") as f:
             _Pickler(f, protocol=pickle.HIGHEST_PROTOCOL).dump((k, module))
         os.replace(temporary, entry)
-        _prune(folder)
+        prune(folder)
     except Exception:
         if temporary is not None:
             try:
@@ -176,12 +176,18 @@ def _as_list(seq):
     return list, (list(seq),)
 
 
-def _prune(folder: Path) -> None:
-    entries = [e for e in os.scandir(folder) if e.name.endswith(".pickle")]
-    if len(entries) <= MAX_ENTRIES:
+def prune(folder: Path, suffix: str = ".pickle", most: int | None = None) -> None:
+    """Keep at most ``most`` files ending in ``suffix`` in ``folder``: when there are
+    more, remove the oldest quarter (by modification time), so that a busy cache prunes
+    once per ``most // 4`` writes, not at every write. Never raises: another process may
+    be pruning the same folder. ``most`` defaults to :data:`MAX_ENTRIES` as it is at
+    the call."""
+    most = MAX_ENTRIES if most is None else most
+    entries = [e for e in os.scandir(folder) if e.name.endswith(suffix)]
+    if len(entries) <= most:
         return
     entries.sort(key=lambda e: e.stat().st_mtime_ns)
-    for e in entries[: len(entries) - MAX_ENTRIES * 3 // 4]:
+    for e in entries[: len(entries) - most * 3 // 4]:
         try:
             os.unlink(e.path)
         except OSError:
