@@ -18,9 +18,10 @@ state: the editor's save hook, pre-commit and CI re-check files that did not cha
 with that cache off (``VHC_NO_CACHE=check``: the file is checked, its parse and the
 stdlib's from the parse cache — the first check after an edit of another module);
 and with both off (``VHC_NO_CACHE=1``: every file parsed, lark imported). The
-package's bytecode is compiled first, as ``pip install`` does (with
-``PYTHONDONTWRITEBYTECODE`` set, a checkout's changed modules would otherwise be
-compiled again by every run).
+bytecode of vhdsl and of the measured Python's site-packages is compiled first, as
+``pip install`` does on a user's machine (with ``PYTHONDONTWRITEBYTECODE`` set, as on
+this project's machines, every run would otherwise compile numpy, pydantic, lark and
+the checkout's changed modules from source again).
 
 Also printed: which heavy packages each command imported (``-X importtime``), so that
 a command that starts importing something it does not need shows up here.
@@ -58,8 +59,21 @@ def installed_python(folder: str) -> str:
     compiles its bytecode), and its Python."""
     subprocess.run([sys.executable, "-m", "venv", folder], check=True)
     python = str(Path(folder) / "bin" / "python")
-    subprocess.run([python, "-m", "pip", "install", "-q", str(ROOT)], check=True, env=dict(os.environ, PIP_DISABLE_PIP_VERSION_CHECK="1"))
+    env = dict(os.environ, PIP_DISABLE_PIP_VERSION_CHECK="1")
+    env.pop("PYTHONDONTWRITEBYTECODE", None)  # pip compiles what it installs, as on a user's machine
+    subprocess.run([python, "-m", "pip", "install", "-q", str(ROOT)], check=True, env=env)
     return python
+
+
+def compile_everything(python: str) -> None:
+    """Compile the bytecode of every module the commands may import: vhdsl and the
+    measured Python's site-packages. With ``PYTHONDONTWRITEBYTECODE`` set when they
+    were installed (as on this project's machines), numpy, pydantic and lark would
+    otherwise be compiled from source by every run: hundreds of ms that no user's
+    install pays."""
+    paths = subprocess.run([python, "-c", "import sysconfig; print(sysconfig.get_path('purelib')); print(sysconfig.get_path('platlib'))"], check=True, capture_output=True, text=True).stdout.split()
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    subprocess.run([python, "-m", "compileall", "-q", *sorted(set(paths)), str(ROOT / "vhdsl")], capture_output=True, env=env)
 
 
 def run(argv, env) -> tuple[float, float]:
@@ -88,7 +102,7 @@ def main() -> int:
         else:
             python, where = sys.executable, f"this checkout (PYTHONPATH), {sys.executable}"
             base_env["PYTHONPATH"] = str(ROOT)
-            subprocess.run([python, "-m", "compileall", "-q", str(ROOT / "vhdsl")], check=True, capture_output=True)
+        compile_everything(python)
         table = commands(python)
         envs = {label: dict(base_env, **extra) for label, _, extra in table}
         for label, argv, _ in table:  # warm the file cache, lark's table cache and the parse cache
