@@ -310,7 +310,9 @@ def test_requests_are_answered_from_the_last_good_analysis_while_one_runs(projec
     assert "**joint `knee`** of `hip`" in value
     # A big text takes the worker a while; a hover sent while it analyses is answered
     # at once, from the analysis of version 1, before version 3's diagnostics appear.
-    client.change(doc, big_text(), version=3)
+    # 40,000 lines: about a second of analysis on an idle machine (5,000 lines took
+    # 0.13 s there, so their analysis could end before the hover was sent).
+    client.change(doc, big_text(40000), version=3)
     time.sleep(0.15)  # past the debounce: the analysis of version 3 is running
     value = client.at("textDocument/hover", doc, *find(LEG, "knee of", shift=1))["contents"]["value"]
     assert "**joint `knee`** of `hip`" in value
