@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 
@@ -150,8 +151,9 @@ def test_cli_exit_status_and_no_traceback(tmp_path):
         path = tmp_path / f"case{i:02d}.vh"
         path.write_text(text, encoding="utf-8")
         files.append((path, code, line, column))
-    for path, code, line, column in files:
-        result = subprocess.run(
+
+    def check(path):
+        return subprocess.run(
             [sys.executable, "-m", "vhdsl", "check", "--format", "concise", str(path)],
             capture_output=True,
             text=True,
@@ -159,6 +161,12 @@ def test_cli_exit_status_and_no_traceback(tmp_path):
             env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"},
             timeout=60,
         )
+
+    # One process a case, two at a time (the machine has 2 cores): half a minute less
+    # of the suite's wall time, the same assertions on each case.
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        results = list(pool.map(check, [path for path, *_ in files]))
+    for (path, code, line, column), result in zip(files, results):
         assert result.returncode == 1, (path.read_text(), result.stderr)
         assert "Traceback" not in result.stderr
         first = result.stderr.splitlines()[0]
