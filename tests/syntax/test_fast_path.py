@@ -104,15 +104,22 @@ def test_generated_key_lines_parse_to_the_same_ast_with_spans(seed, monkeypatch)
     assert sum(result is not None for result in results) > 1  # runs end at a key the reader leaves to the token path
 
 
-def test_every_example_and_stdlib_file_parses_the_same():
+def repository_parses():
+    """(path, text, lark's AST as JSON) of every example, stdlib and test .vh file that
+    lark's loop parses (error fixtures are left out: see the malformed tests)."""
     paths = sorted((ROOT / "examples").glob("*.vh")) + sorted((ROOT / "stdlib").glob("*.vh")) + sorted((ROOT / "tests").rglob("*.vh"))
-    compared = 0
     for path in paths:
         text = path.read_text(encoding="utf-8")
         try:
             expected = slow_parse(text, str(path)).to_json()
         except Exception:
-            continue  # an error fixture: see the next test
+            continue
+        yield path, text, expected
+
+
+def test_every_example_and_stdlib_file_parses_the_same():
+    compared = 0
+    for path, text, expected in repository_parses():
         assert fast_parse(text, str(path)).to_json() == expected, path
         compared += 1
     assert compared > 20
@@ -404,15 +411,9 @@ def test_broken_joints_get_lark_s_diagnostic(seed):
 def test_the_readers_take_the_repository_s_files(monkeypatch):
     """Every example, stdlib and test .vh file (comments with non-ASCII text included):
     the joint reader takes most of their joints, and the AST is lark's."""
-    paths = sorted((ROOT / "examples").glob("*.vh")) + sorted((ROOT / "stdlib").glob("*.vh")) + sorted((ROOT / "tests").rglob("*.vh"))
     joints = spy_on_joint_reader(monkeypatch)
     compared = 0
-    for path in paths:
-        text = path.read_text(encoding="utf-8")
-        try:
-            expected = slow_parse(text, str(path)).to_json()
-        except Exception:
-            continue
+    for path, text, expected in repository_parses():
         assert fast_parse(text, str(path)).to_json() == expected, path
         compared += 1
     assert compared > 20

@@ -386,13 +386,7 @@ def _combine_rows(out, a, x, b, y, scratch, add: bool = False) -> None:
         bm = 0.0 if b is None else b[m]
         row = out[m]
         if add:
-            if am == 1.0:
-                np.add(row, x, out=row)
-            elif am == -1.0:
-                np.subtract(row, x, out=row)
-            elif am != 0.0:
-                np.multiply(x, am, out=scratch)
-                np.add(row, scratch, out=row)
+            _add_scaled(row, am, x, scratch)
             continue
         if am == 0.0 and bm == 0.0:
             row[...] = 0.0
@@ -406,13 +400,19 @@ def _combine_rows(out, a, x, b, y, scratch, add: bool = False) -> None:
             np.negative(u, out=row)
         else:
             np.multiply(u, am, out=row)
-        if bm == 1.0:
-            np.add(row, v, out=row)
-        elif bm == -1.0:
-            np.subtract(row, v, out=row)
-        elif bm != 0.0:
-            np.multiply(v, bm, out=scratch)
-            np.add(row, scratch, out=row)
+        _add_scaled(row, bm, v, scratch)
+def _add_scaled(row, k: float, x, scratch) -> None:
+    """``row += k·x`` in place: nothing for k = 0, an add or subtract for ±1, else the
+    product through ``scratch`` (the same operations as the general path)."""
+    if k == 1.0:
+        np.add(row, x, out=row)
+    elif k == -1.0:
+        np.subtract(row, x, out=row)
+    elif k != 0.0:
+        np.multiply(x, k, out=scratch)
+        np.add(row, scratch, out=row)
+
+
 _SINCOS = table_sincos()
 # Rotating about axis k mixes columns i = k+1 and j = k+2 (mod 3): c_i' = cos·c_i +
 # sin·c_j, c_j' = cos·c_j − sin·c_i. _PAIRS[k] views both columns at once in storage
