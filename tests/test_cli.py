@@ -37,6 +37,33 @@ def test_help_lists_the_commands_and_loads_nothing_heavy():
     assert "check" in result.stdout and "parse" in result.stdout
 
 
+def test_a_command_builds_only_its_own_parser(tmp_path):
+    """`vhc check` imports check's command module and no other (their parsers were
+    most of a cached check's cost); a line that names no command gets every one."""
+    from vhdsl.cli import build_parser
+    from vhdsl.commands import COMMANDS, COMMAND_NAMES
+
+    path = tmp_path / "a.vh"
+    path.write_text("skeleton S { joint a root { at (0, 1, 0) m } }\n")
+    code = (
+        "import sys\nfrom vhdsl.cli import main\n"
+        "status = main(sys.argv[1:])\n"
+        "print(status, sorted(m for m in sys.modules if m.startswith('vhdsl.commands.')))\n"
+    )
+    env = dict(os.environ, PYTHONPATH=str(ROOT), VHC_NO_CACHE="1")
+    one = subprocess.run([sys.executable, "-c", code, "check", "-q", str(path)], capture_output=True, text=True, env=env, check=True)
+    assert one.stdout.strip() == "0 ['vhdsl.commands.check']", one.stdout + one.stderr
+    unknown = subprocess.run([sys.executable, "-c", code, "chek", str(path)], capture_output=True, text=True, env=env, check=True)
+    assert "invalid choice: 'chek'" in unknown.stderr and "'lint'" in unknown.stderr
+    names = [COMMAND_NAMES.get(module, module) for module in COMMANDS]
+    assert list(build_parser()._subparsers._group_actions[0].choices) == names
+    every = build_parser()._subparsers._group_actions[0].choices
+    for name in names:
+        alone = build_parser(name)._subparsers._group_actions[0].choices
+        assert list(alone) == [name]
+        assert alone[name].format_help() == every[name].format_help()  # `vhc NAME --help` unchanged
+
+
 def test_clean_file_exits_zero(tmp_path):
     (tmp_path / "leg.vh").write_text(LEG)
     result = vhc("check", "leg.vh", cwd=tmp_path)

@@ -258,7 +258,14 @@ def read_source(path: str):
 # ---------------------------------------------------------------------- parser
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The command line's parser: every subcommand, or with ``command`` (a subcommand's
+    name) only that one. A run of ``vhc check ...`` needs only ``check``'s parser, and
+    importing the other 13 command modules and building their argparse parsers was
+    most of the cost of a check answered from the results cache (argparse looks up a
+    gettext translation for every message it registers). Anything else (``--help``,
+    ``--version``, an unknown command) gets the whole parser, so help and errors list
+    every command."""
     parser = argparse.ArgumentParser(
         prog="vhc",
         description="The vhdsl compiler: check .vh files describing virtual humans and their motion.",
@@ -268,17 +275,26 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     import importlib
 
-    from vhdsl.commands import COMMANDS
+    from vhdsl.commands import COMMANDS, module_of
 
-    for name in COMMANDS:
+    module = module_of(command) if command is not None else None
+    for name in [module] if module else COMMANDS:
         importlib.import_module(f"vhdsl.commands.{name}").register(sub)
 
     return parser
 
 
+def _command_named(argv: list[str]) -> str | None:
+    """The subcommand a command line starts with (``check`` of ``check -q a.vh``), or
+    None when it starts otherwise (an option, nothing, an unknown word)."""
+    from vhdsl.commands import module_of
+
+    return argv[0] if argv and module_of(argv[0]) is not None else None
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
-        parser = build_parser()
+        parser = build_parser(_command_named(sys.argv[1:] if argv is None else list(argv)))
     except Exception as error:  # noqa: BLE001 - a broken install must not end in a traceback
         sys.stderr.write(
             f"internal error[VH902]: vhc could not start: {type(error).__name__}: {error}\n"
