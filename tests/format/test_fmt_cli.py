@@ -101,7 +101,7 @@ def test_a_result_that_would_change_the_meaning_is_not_written(tmp_path, monkeyp
     code = (
         "import sys, vhdsl.format.printer as p\n"
         "real = p.format_module\n"
-        "p.format_module = lambda s, m: real(s, m).replace('// c', '')\n"
+        "p.format_module = lambda s, m, t=None: real(s, m, t).replace('// c', '')\n"
         "from vhdsl.cli import main\n"
         f"sys.exit(main(['fmt', {str(path)!r}]))\n"
     )

@@ -68,13 +68,14 @@ def run(args) -> int:
             continue
         with paused_gc():  # a big file's AST, built without full collections (vhdsl.bulk)
             parsed = parse_source(source)  # once: for the layout and for the meaning check
-        formatted, diagnostics = format_source(source, parsed)
+        tables: list = []  # the key rows printed from columns, for the meaning check
+        formatted, diagnostics = format_source(source, parsed, tables)
         if formatted is None:
             print_diagnostics(diagnostics, {source.path: source}, "text")
             status = max(status, EXIT_ERRORS)
             continue
         if formatted != source.text:
-            why = check_equivalent(source, formatted, before=parsed[0])
+            why = check_equivalent(source, formatted, before=parsed[0], tables=tables)
             if why is not None:
                 sys.stderr.write(
                     f"internal error[VH902]: vhc fmt would change the meaning of `{source.path}` ({why}); "

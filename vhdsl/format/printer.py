@@ -64,7 +64,10 @@ class Line:
 
     ``comment`` marks a line that is a comment of its own (never aligned); ``blank`` an
     empty line. ``group`` numbers the top-level declaration the line belongs to: the
-    trailing comments of one group share a column.
+    trailing comments of one group share a column. ``keys``: (run, a, b) when the
+    line is keys ``a`` to ``b`` of a KeyRun as one-line table rows (``code`` then holds
+    them all, indented, one per line, at indent 0), printed from the columns; it never
+    takes a trailing comment.
     """
 
     indent: int
@@ -73,6 +76,7 @@ class Line:
     group: int = 0
     comment: bool = False
     blank: bool = False
+    keys: tuple | None = None
 
     def attach(self, text: str) -> None:
         """Add a comment at the end of this line (after any already there)."""
@@ -85,14 +89,19 @@ class Line:
 _MOTION_WIDTH = 96  # a longer `from` sequence gets one clip per line
 
 
-def format_module(source: SourceFile, module: ast.Module) -> str:
-    """The canonical text of ``module``, parsed from ``source``."""
+def format_module(source: SourceFile, module: ast.Module, tables: list | None = None) -> str:
+    """The canonical text of ``module``, parsed from ``source``.
+
+    ``tables``, when given, receives one (run, a, b, start, end) per block of key
+    table rows printed from a run's columns: keys ``a`` to ``b`` of KeyRun ``run`` are
+    the text's characters ``start:end`` (from the first row's ``key`` to the last
+    row's ``}``), for the meaning check (:mod:`.key_check`)."""
     printer = _Printer(source)
     printer.block(module.items, 0, len(source.data), 0, "module")
     lost = [c for c, done in zip(printer.comments, printer.claimed) if not done]
     if lost:
         raise FormatterBug(f"comment at byte {lost[0].start} was not placed: {lost[0].text[:40]!r}")
-    return render(_set_off_header(printer.lines))
+    return render(_set_off_header(printer.lines), tables)
 
 
 def expression_text(source: SourceFile, expr) -> str:
@@ -118,8 +127,9 @@ def _set_off_header(lines: list[Line]) -> list[Line]:
     return lines
 
 
-def render(lines: list[Line]) -> str:
-    """Join the lines, putting each group's trailing comments in one column."""
+def render(lines: list[Line], tables: list | None = None) -> str:
+    """Join the lines, putting each group's trailing comments in one column;
+    ``tables`` (see :func:`format_module`) receives where each line of key rows went."""
     columns: dict[int, int] = {}
     for line in lines:
         if line.trailing is not None and not line.comment:
@@ -140,14 +150,22 @@ def render(lines: list[Line]) -> str:
             wide_column.update({i: column for i in run})
             run = []
     out = []
+    offset = 0  # where the next line starts in the text
     for index, line in enumerate(lines):
         if line.blank:
             out.append("")
+            offset += 1
             continue
         text = " " * line.indent + line.code
         if line.trailing is not None:
             column = wide_column.get(index, columns.get(line.group, len(text) + COMMENT_GAP))
             text = text + " " * max(COMMENT_GAP, column - len(text)) + line.trailing
+        if line.keys is not None and tables is not None:
+            first = 0
+            while text[first] == " ":  # the rows' indentation
+                first += 1
+            tables.append((*line.keys, offset + first, offset + len(text)))
+        offset += len(text) + 1
         out.append(text)
     return "\n".join(out) + "\n" if out else ""
 
@@ -697,22 +715,14 @@ class _Printer:
         their nodes: a table per block of one-line keys on consecutive lines, a key
         written over several lines on as many (its assignments broken where the
         source breaks them), the comments between keys and the user's blank lines
-        kept."""
+        kept. The one-line rows come from :func:`.key_rows.key_rows` (one numpy pass);
+        the rows with nothing after them on their line but the next row are emitted
+        together as one :class:`Line` holding them all (``keys`` says which)."""
+        from vhdsl.format.key_rows import key_rows
+
         text, base = run.text, run.base
         breaks = self.breaks(base, base + len(text))
         gaps = np.searchsorted(breaks, run.starts[1:]) - np.searchsorted(breaks, run.ends[:-1])
-        units = [""] + [" " + unit for unit in UNIT_NAMES]
-        times = [
-            text[t0 - base : t1 - base] + units[u + 1]
-            for t0, t1, u in zip(run.time_spans[:, 0].tolist(), run.time_numbers.tolist(), run.time_units.tolist())
-        ]
-        targets = [f"{run.names[j]}.{AXIS_NAMES[x]} = " for j, x in zip(run.joints.tolist(), run.axes.tolist())]
-        signs = np.where(np.signbit(run.values), "-", "").tolist()
-        cells = [
-            target + sign + text[n0 - base : n1 - base] + units[u + 1]
-            for target, sign, n0, n1, u in zip(targets, signs, run.numbers[:, 0].tolist(), run.numbers[:, 1].tolist(), run.units.tolist())
-        ]
-        first = run.first.tolist()
         ends, starts = run.ends.tolist(), run.starts.tolist()
         # The comments between keys (none is inside one: runs_print_alone), by gap; a
         # table ends where joins_table ends one: at a blank line, or at a comment
@@ -724,9 +734,6 @@ class _Printer:
         multi[inside[breaks < run.ends[inside]]] = True
         split = blank | multi[:-1] | multi[1:]
         blank = blank.tolist()
-        if multi.any():
-            pairs = np.searchsorted(breaks, run.spans[1:, 0]) > np.searchsorted(breaks, run.spans[:-1, 1])
-            broken = np.append(pairs, False).tolist()  # a line break after assignment i (within its key)
         comments: dict[int, list[int]] = {}
         for index in self.open_comments(base, base + len(text)):
             g = bisect.bisect_right(starts, self.comments[index].start) - 1
@@ -738,36 +745,55 @@ class _Printer:
                     split[g] = True
                     break
                 position = self.comments[index].end
+        table = np.concatenate([[0], np.cumsum(split)])
+        rows, row_at = key_rows(run, self.data, table, indent)
+        rows = rows.decode("ascii")
+        row_at = row_at.tolist()
         tables = [0, *(np.flatnonzero(split) + 1).tolist(), len(run)]
+        alone = sorted(set(comments) | {len(run) - 1})  # rows that get a Line of their own
         line = None
+        if multi.any():
+            broken = np.append(np.searchsorted(breaks, run.spans[1:, 0]) > np.searchsorted(breaks, run.spans[:-1, 1]), False).tolist()
         multi = multi.tolist()
         for top, bottom in zip(tables[:-1], tables[1:]):
             if multi[top]:
-                line = self.key_lines(times[top], cells, broken, first[top], first[top + 1], indent)
+                line = self.key_lines(self.key_time(run, top), self.key_cells(run, top), broken, int(run.first[top]), int(run.first[top + 1]), indent)
                 if top in comments:
                     self.between_keys(line, ends[top], starts[top + 1], comments[top], indent)
                 elif top + 1 < len(run) and blank[top]:
                     self.blank()
                 continue
-            rows = [cells[first[k] : first[k + 1]] for k in range(top, bottom)]
-            for row in rows:
-                for i in range(len(row) - 1):
-                    row[i] += ";"
-            widths: dict[int, int] = {}
-            for row in rows:
-                for i, cell in enumerate(row[:-1]):
-                    widths[i] = max(widths.get(i, 0), len(cell))
-            time_width = max(len(times[k]) for k in range(top, bottom))
-            for k, row in zip(range(top, bottom), rows):
-                body = " ".join([cell.ljust(widths[i]) for i, cell in enumerate(row[:-1])] + row[-1:])
-                line = self.emit(Line(indent, f"key {times[k].ljust(time_width)} {{ {body} }}"))
-                if k in comments:
-                    self.between_keys(line, ends[k], starts[k + 1], comments[k], indent)
-                elif k + 1 < len(run) and blank[k]:
-                    self.blank()
+            k = top
+            for special in alone[bisect.bisect_left(alone, top) : bisect.bisect_left(alone, bottom)]:
+                if k < special:  # rows k .. special - 1 together, as one Line
+                    self.emit(Line(0, rows[row_at[k] : row_at[special] - 1], keys=(run, k, special - 1)))
+                line = self.emit(Line(indent, rows[row_at[special] + indent : row_at[special + 1] - 1]))
+                if special in comments:
+                    self.between_keys(line, ends[special], starts[special + 1], comments[special], indent)
+                k = special + 1
+            if k < bottom:
+                line = self.emit(Line(0, rows[row_at[k] : row_at[bottom] - 1], keys=(run, k, bottom - 1)))
+            if bottom - 1 not in comments and bottom < len(run) and blank[bottom - 1]:
+                self.blank()
         return line
 
-    def key_lines(self, time: str, cells: list[str], broken: list[bool], a0: int, a1: int, indent: int) -> Line:
+    def key_time(self, run: KeyRun, k: int) -> str:
+        """Key ``k``'s time as printed: its number as written, and its unit."""
+        t0, t1, u = int(run.time_spans[k, 0]), int(run.time_numbers[k]), int(run.time_units[k])
+        return run.text[t0 - run.base : t1 - run.base] + ("" if u < 0 else " " + UNIT_NAMES[u])
+
+    def key_cells(self, run: KeyRun, k: int) -> dict:
+        """Key ``k``'s assignments as printed (``name.axis = -number unit``), by their
+        index among the run's assignments."""
+        out = {}
+        for i in range(int(run.first[k]), int(run.first[k + 1])):
+            n0, n1, u = int(run.numbers[i, 0]) - run.base, int(run.numbers[i, 1]) - run.base, int(run.units[i])
+            sign = "-" if np.signbit(run.values[i]) else ""
+            unit = "" if u < 0 else " " + UNIT_NAMES[u]
+            out[i] = f"{run.names[run.joints[i]]}.{AXIS_NAMES[run.axes[i]]} = {sign}{run.text[n0:n1]}{unit}"
+        return out
+
+    def key_lines(self, time: str, cells: dict[int, str], broken: list[bool], a0: int, a1: int, indent: int) -> Line:
         """A key written over several lines, from its assignments' texts ``cells[a0:a1]``
         (``broken[i]``: the source breaks the line after assignment ``i``), as
         :meth:`print_KeyDecl` prints it: `key T {`, the assignments on the lines the

@@ -238,6 +238,10 @@ def scan_trivia(data: bytes) -> Trivia:
     """The comments and opaque tokens of ``data`` (UTF-8 bytes), in one regex pass."""
     comments: list[Comment] = []
     opaque: list[tuple[int, int]] = []
+    if b"/" not in data and b'"' not in data and b"{|" not in data:
+        # Every match starts with one of these: none, nothing to find (a search for
+        # each is at memchr speed, the pattern's scan of a big file is not).
+        return Trivia(data, comments, opaque)
     for match in _TRIVIA.finditer(data):
         start, end = match.span()
         if match.lastgroup == "comment":
