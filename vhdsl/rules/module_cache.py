@@ -10,6 +10,12 @@ source) to later files. The main file of each run is never cached, so edits to i
 are always seen; a module that uses others is not cached, so import cycles and
 "comes from two modules" checks run as before. The result is the same as
 :func:`vhdsl.semantic.analyze_file` (tests/rules/test_module_cache.py).
+
+The same goes for the FK IR of a cached module's skeletons: every file that `use`s
+humanoid gets the very same checked ``Skeleton``, so :func:`share_lowered` hands each
+program's :class:`~vhdsl.ir.model.Model` one :class:`~vhdsl.ir.skeleton.SkeletonIR`
+(read-only arrays, its kinematics plan and rest pose built once) per such skeleton and
+process, where lowering it and making its plan again cost about 2 ms a file.
 """
 
 from __future__ import annotations
@@ -19,6 +25,10 @@ from pathlib import Path
 from vhdsl.semantic import loader as semantic_loader
 
 _CACHE: dict = {}
+
+#: id(skeleton) -> [skeleton, its SkeletonIR or None until first lowered], for every
+#: skeleton of a cached module (the skeleton is kept, so its id stays its own).
+_SHARED: dict[int, list] = {}
 
 
 class CachingLoader(semantic_loader.Loader):
@@ -45,7 +55,29 @@ class CachingLoader(semantic_loader.Loader):
         if loaded is not None and set(self.loaded) - loaded_before == {resolved}:
             new_sources = {k: v for k, v in self.sources.items() if k not in sources_before}
             _CACHE[key] = (loaded, list(self.diagnostics[diagnostics_before:]), new_sources)
+            for skeleton in loaded.skeletons.values():
+                _SHARED.setdefault(id(skeleton), [skeleton, None])
         return loaded
+
+
+def share_lowered(program) -> None:
+    """Give ``program``'s Model (:func:`vhdsl.ir.model.solved_model`, which the rules
+    lower with) the process's lowered IR of each skeleton that comes from a cached
+    module, lowering it here the first time. Lowering depends on the skeleton alone
+    and the IR is immutable, so sharing it changes no result."""
+    from vhdsl.ir.model import solved_model
+
+    shared = [(name, _SHARED.get(id(s))) for name, s in program.skeletons.items()]
+    shared = [(name, entry) for name, entry in shared if entry is not None and entry[0] is program.skeletons[name]]
+    if not shared:
+        return
+    model = solved_model(program)
+    for name, entry in shared:
+        if entry[1] is None:
+            entry[1] = model.skeleton(name)
+        else:
+            # The Model's own per-name store (it lowers each name once, on first use).
+            model._skeletons.setdefault(name, entry[1])
 
 
 def analyze(path: str, text: str | None = None, import_options=None):

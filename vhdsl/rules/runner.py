@@ -48,12 +48,13 @@ def lint_file(path: str, config: Config, rules=None, text: str | None = None) ->
     With ``text``, that text (standard input) is linted as the file ``path``."""
     from vhdsl.diagnostics import diagnostic
     from vhdsl.rules.base import Context, all_rules
-    from vhdsl.rules.module_cache import analyze
+    from vhdsl.rules.module_cache import analyze, share_lowered
 
     rules = rules if rules is not None else [r() for r in all_rules() if config.enabled(r.code)]
     program, diagnostics, sources = analyze(path, text, config.import_options())
     diagnostics = list(diagnostics)
     if program is not None:
+        share_lowered(program)
         from vhdsl.ir.model import needs_solving, solve_diagnostics
 
         if needs_solving(program):
