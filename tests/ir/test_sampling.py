@@ -466,3 +466,24 @@ def test_table_sincos_agrees_with_numpy(rng):
     assert np.isnan(s[:2]).all() and np.isnan(c[:2]).all() and abs(s[2] - np.sin(1.0)) <= 1.2e-16
     s, c = rot.sincos(rng.uniform(-3, 3, (4, 5, 6)))
     assert s.shape == c.shape == (4, 5, 6)
+
+
+def test_isclose_gives_numpys_booleans():
+    """sampling.isclose (the key folding's fast comparison) against np.isclose, on
+    values at and around the tolerances, signed zeros, infinities, NaN and extremes."""
+    import warnings
+
+    from vhdsl.ir.sampling import isclose
+
+    rng = np.random.default_rng(7)
+    values = np.array([0.0, -0.0, 1.0, 1.0 + 1e-12, 1.0 + 2e-12, 1.0 - 5e-13, 2.0, 1e-12, 3e-12, 1e300, 5e-324, np.inf, -np.inf, np.nan])
+    nudges = np.array([0.0, 0.0, 1e-13, -1e-13, 1e-12, -1e-12])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # and no numpy warning on the way
+        for rtol, atol in [(0.0, 1e-12), (1e-12, 1e-12)]:
+            for _ in range(2000):
+                x = rng.choice(values, 6) + rng.choice(nudges, 6)
+                y = rng.choice(values, 6) + rng.choice(nudges, 6)
+                assert np.array_equal(isclose(x, y, rtol, atol), np.isclose(x, y, rtol=rtol, atol=atol))
+                for scalar in (1.0, 2.5, float(y[0])):
+                    assert np.array_equal(isclose(x, scalar, rtol, atol), np.isclose(x, scalar, rtol=rtol, atol=atol))

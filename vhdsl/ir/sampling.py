@@ -47,10 +47,23 @@ def motion_time(t: np.ndarray, duration: float, loop: bool) -> np.ndarray:
     return np.clip(t, 0.0, duration)
 
 
+def isclose(x: np.ndarray, y, rtol: float, atol: float) -> np.ndarray:
+    """``np.isclose(x, y, rtol=rtol, atol=atol)`` for float arrays: the same booleans
+    without its argument handling, which costs about 20 µs a call on an idle machine
+    (lowering a looping motion calls this twice per DOF: it was most of lowering
+    walk.vh's motion, which `vhc lint` does for every motion file). With every ``y``
+    finite numpy's formula ``|x - y| <= atol + rtol |y| & isfinite(y) | x == y``
+    reduces to its first test (``x == y`` makes it true anyway) and no operation in it
+    can be invalid; otherwise numpy decides."""
+    if np.isfinite(y).all():
+        return np.abs(x - y) <= atol + rtol * np.abs(y)
+    return np.isclose(x, y, rtol=rtol, atol=atol)
+
+
 def fold_times(times, period: float) -> np.ndarray:
     """Key times mod ``period``, with the period itself (to rounding) folded onto 0."""
     folded = np.mod(np.asarray(times, dtype=float), period)
-    return np.where(np.isclose(folded, period, rtol=1e-12, atol=1e-12), 0.0, folded)
+    return np.where(isclose(folded, period, rtol=1e-12, atol=1e-12), 0.0, folded)
 
 
 def periodic_keys(times: np.ndarray, values: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
@@ -61,7 +74,7 @@ def periodic_keys(times: np.ndarray, values: np.ndarray, period: float) -> tuple
     order = np.argsort(folded, kind="stable")
     folded, values = folded[order], np.asarray(values)[order]
     keep = np.ones(len(folded), dtype=bool)
-    keep[1:] = ~np.isclose(folded[1:], folded[:-1], rtol=0.0, atol=1e-12)
+    keep[1:] = ~isclose(folded[1:], folded[:-1], rtol=0.0, atol=1e-12)
     return folded[keep], values[keep]
 
 
