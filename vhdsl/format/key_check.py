@@ -102,17 +102,17 @@ def _collapsed(data: bytes) -> bytes:
     return out
 
 
-def same_tokens(source: bytes, printed: bytes, token_ends: np.ndarray | None = None) -> bool:
+def same_tokens(source: bytes, printed: bytes, token_ends=None) -> bool:
     """Whether ``printed`` is the same simple keys as ``source`` (whole simple keys
     with white space between them, as a KeyRun's parse found them), token for token:
-    see the module's docstring. ``token_ends``: offsets in ``source`` where the parse
-    ended a token (its numbers' ends): white space may be put there. False is no
-    verdict."""
+    see the module's docstring. ``token_ends``: a function giving the offsets in
+    ``source`` where the parse ended a token (its numbers' ends): white space may be
+    put there. False is no verdict."""
     if not source or source.translate(None, _KEY_CHARS) or printed.translate(None, _KEY_CHARS):
         return False  # a character no simple key has (a comment's `/`, a string's `"`)
     if _collapsed(source) == _collapsed(printed):
         return True  # the same text once each run of white space is one space
-    solid_a, spaced_a, ends = _solid(source, token_ends)
+    solid_a, spaced_a, ends = _solid(source, None if token_ends is None else token_ends())
     solid_b, spaced_b, _ = _solid(printed)
     if solid_a != solid_b or not solid_a:
         return False
@@ -145,14 +145,21 @@ def stand_ins(source_data: bytes, formatted: str, tables: list) -> tuple[bytes, 
             printed = formatted[start:end].encode("ascii")
         except UnicodeEncodeError:
             return None
-        numbers = np.concatenate([run.time_numbers[a : b + 1], run.numbers[run.first[a] : run.first[b + 1], 1]]) - s
-        if not same_tokens(source_data[s:e], printed, np.unique(numbers[(numbers >= 0) & (numbers < e - s)])):
+        if not same_tokens(source_data[s:e], printed, lambda: _number_ends(run, a, b)):
             return None
         stand_in = f"key 0 {{ {STAND_IN}{number}.rx = 0 }}"
         inputs.append((s, e, stand_in.encode()))
         outputs.append((start, end, stand_in))
     reduced_source, reduced = _replace(source_data, inputs, b""), _replace(formatted, outputs, "")
     return None if reduced_source is None or reduced is None else (reduced_source, reduced)
+
+
+def _number_ends(run, a: int, b: int) -> np.ndarray:
+    """Where the numbers of keys ``a`` to ``b`` of ``run`` end, as offsets from key
+    ``a``'s start (the parse's own offsets)."""
+    s, e = int(run.starts[a]), int(run.ends[b])
+    numbers = np.concatenate([run.time_numbers[a : b + 1], run.numbers[run.first[a] : run.first[b + 1], 1]]) - s
+    return numbers[(numbers >= 0) & (numbers < e - s)]
 
 
 def _replace(text, spans: list, empty):

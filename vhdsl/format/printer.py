@@ -723,7 +723,9 @@ class _Printer:
         text, base = run.text, run.base
         breaks = self.breaks(base, base + len(text))
         gaps = np.searchsorted(breaks, run.starts[1:]) - np.searchsorted(breaks, run.ends[:-1])
-        ends, starts = run.ends.tolist(), run.starts.tolist()
+        # Per key only numpy arrays here (no Python list of a million ints); Python
+        # steps are per table and per key with a comment after it.
+        ends, starts = run.ends, run.starts
         # The comments between keys (none is inside one: runs_print_alone), by gap; a
         # table ends where joins_table ends one: at a blank line, or at a comment
         # after a line break (a comment on its own line).
@@ -733,13 +735,12 @@ class _Printer:
         multi = np.zeros(len(run), dtype=bool)
         multi[inside[breaks < run.ends[inside]]] = True
         split = blank | multi[:-1] | multi[1:]
-        blank = blank.tolist()
         comments: dict[int, list[int]] = {}
         for index in self.open_comments(base, base + len(text)):
-            g = bisect.bisect_right(starts, self.comments[index].start) - 1
+            g = int(np.searchsorted(starts, self.comments[index].start, side="right")) - 1
             comments.setdefault(g, []).append(index)
         for g, indices in comments.items():
-            position = ends[g]
+            position = int(ends[g])
             for index in indices:
                 if self.line_break(position, self.comments[index].start):
                     split[g] = True
@@ -748,31 +749,29 @@ class _Printer:
         table = np.concatenate([[0], np.cumsum(split)])
         rows, row_at = key_rows(run, self.data, table, indent)
         rows = rows.decode("ascii")
-        row_at = row_at.tolist()
         tables = [0, *(np.flatnonzero(split) + 1).tolist(), len(run)]
         alone = sorted(set(comments) | {len(run) - 1})  # rows that get a Line of their own
         line = None
         if multi.any():
             broken = np.append(np.searchsorted(breaks, run.spans[1:, 0]) > np.searchsorted(breaks, run.spans[:-1, 1]), False).tolist()
-        multi = multi.tolist()
         for top, bottom in zip(tables[:-1], tables[1:]):
             if multi[top]:
                 line = self.key_lines(self.key_time(run, top), self.key_cells(run, top), broken, int(run.first[top]), int(run.first[top + 1]), indent)
                 if top in comments:
-                    self.between_keys(line, ends[top], starts[top + 1], comments[top], indent)
+                    self.between_keys(line, int(ends[top]), int(starts[top + 1]), comments[top], indent)
                 elif top + 1 < len(run) and blank[top]:
                     self.blank()
                 continue
             k = top
             for special in alone[bisect.bisect_left(alone, top) : bisect.bisect_left(alone, bottom)]:
                 if k < special:  # rows k .. special - 1 together, as one Line
-                    self.emit(Line(0, rows[row_at[k] : row_at[special] - 1], keys=(run, k, special - 1)))
-                line = self.emit(Line(indent, rows[row_at[special] + indent : row_at[special + 1] - 1]))
+                    self.emit(Line(0, rows[int(row_at[k]) : int(row_at[special]) - 1], keys=(run, k, special - 1)))
+                line = self.emit(Line(indent, rows[int(row_at[special]) + indent : int(row_at[special + 1]) - 1]))
                 if special in comments:
-                    self.between_keys(line, ends[special], starts[special + 1], comments[special], indent)
+                    self.between_keys(line, int(ends[special]), int(starts[special + 1]), comments[special], indent)
                 k = special + 1
             if k < bottom:
-                line = self.emit(Line(0, rows[row_at[k] : row_at[bottom] - 1], keys=(run, k, bottom - 1)))
+                line = self.emit(Line(0, rows[int(row_at[k]) : int(row_at[bottom]) - 1], keys=(run, k, bottom - 1)))
             if bottom - 1 not in comments and bottom < len(run) and blank[bottom - 1]:
                 self.blank()
         return line
