@@ -48,11 +48,21 @@ from vhdsl.syntax.nodes import maker as _maker, new_span as _new_span
 _NUM = r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
 _UNIT = r"(?:(?:cycle|deg|rad|cm|mm|ms|kg|Hz|BM|in|m|s|H)(?![A-Za-z0-9_])|%)"
 _GAP = r"(?:[ \t\r\n\f\ufeff]|//[^\r\n]*(?![^\r\n])|/\*[^*]*\*+(?:[^/*][^*]*\*+)*/)*"
-_KEY_HEAD = re.compile(rf"key(?![A-Za-z0-9_]){_GAP}(?P<number>{_NUM}){_GAP}(?:(?P<unit>{_UNIT}){_GAP})?\{{{_GAP}")
-_ASSIGNMENT = re.compile(
-    rf"(?P<name>[A-Za-z_][A-Za-z0-9_]*){_GAP}\.{_GAP}(?P<axis>[rt][xyz])(?![A-Za-z0-9_]){_GAP}={_GAP}"
-    rf"(?P<minus>-{_GAP})?(?P<number>{_NUM}){_GAP}(?:(?P<unit>{_UNIT}){_GAP})?(?:(?P<sep>[;,]){_GAP})?"
-)
+
+
+# The patterns are compiled on first use, not at import: a check whose ASTs come from
+# the parse cache imports this module (KeyRun, the names below) but reads no key, and
+# compiling the four patterns was most of the module's import (about 19 of 25 ms).
+@functools.cache
+def _key_patterns() -> tuple[re.Pattern, re.Pattern]:
+    """The patterns of :func:`read_key`: a key's head and one assignment."""
+    head = re.compile(rf"key(?![A-Za-z0-9_]){_GAP}(?P<number>{_NUM}){_GAP}(?:(?P<unit>{_UNIT}){_GAP})?\{{{_GAP}")
+    assignment = re.compile(
+        rf"(?P<name>[A-Za-z_][A-Za-z0-9_]*){_GAP}\.{_GAP}(?P<axis>[rt][xyz])(?![A-Za-z0-9_]){_GAP}={_GAP}"
+        rf"(?P<minus>-{_GAP})?(?P<number>{_NUM}){_GAP}(?:(?P<unit>{_UNIT}){_GAP})?(?:(?P<sep>[;,]){_GAP})?"
+    )
+    return head, assignment
+
 
 #: The units a key's numbers may carry, in the order of their ids in a run's columns
 #: (-1: no unit).
@@ -81,14 +91,15 @@ def read_key(text: str, position: int, path: str, depths: dict | None = None, sh
     to leave it to the token-by-token parse. Spans are offsets in ``text`` plus
     ``shift`` (``text`` may be a slice of the file). ``depths`` (the parser's
     expression depths) records each negated value's depth."""
-    head = _KEY_HEAD.match(text, position)
+    head_pattern, assignment_pattern = _key_patterns()
+    head = head_pattern.match(text, position)
     if head is None:
         return None
     # Offsets from `regs` (every group's span in one tuple) and strings by slicing:
     # this runs once per key and assignment of a big motion, so it avoids a call per group.
     (_, at), (time0, time1), (unit0, unit1) = head.regs
     assignments = []
-    match = _ASSIGNMENT.match
+    match = assignment_pattern.match
     while text[at : at + 1] != "}":
         item = match(text, at)
         if item is None:
@@ -174,7 +185,7 @@ def read_run(text: str, position: int, path: str):
     :data:`CHUNK` keys end, and :func:`_plain_columns` finds their columns in the
     bytes with numpy when their gaps are white space only, else :func:`_columns` from
     one ``findall`` of their tokens."""
-    plain_run, full_run = _run_pattern(CHUNK, True).match, _run_pattern(CHUNK, False).match
+    plain_run = _run_pattern(CHUNK, True).match
     names: dict[str, int] = {}
     parts: list[dict] = []
     at = position
@@ -187,13 +198,18 @@ def read_run(text: str, position: int, path: str):
             stop = found.end()
             part = _plain_columns(text, at, stop, names)
             if part is None:  # not as the byte scan expects (it checks): by the tokens
-                part = _columns(_PLAIN, text, at, stop, names)
+                part = _columns(_tokens(True), text, at, stop, names)
         else:
-            found = full_run(text, at)
+            # Every run ends here, where no simple key follows: the full pattern (the
+            # costlier to compile, about 5x the plain one) is compiled only when a key
+            # head does follow the gap, as it must for the pattern to match.
+            if not text.startswith("key", _gap().match(text, at).end()):
+                break
+            found = _run_pattern(CHUNK, False).match(text, at)
             if found is None:
                 break
             stop = found.end()
-            part = _columns(_TOKENS, text, at, stop, names)
+            part = _columns(_tokens(False), text, at, stop, names)
         parts.append(part)
         at = stop
     if not parts:
@@ -238,8 +254,21 @@ def _token_pattern(gap: str) -> re.Pattern:
 
 _GAP_ITEM = r"[ \t\r\n\f\ufeff]|//[^\r\n]*(?![^\r\n])|/\*[^*]*\*+(?:[^/*][^*]*\*+)*/"
 _SPACE = r"[ \t\r\n\f]*"
-_TOKENS = _token_pattern(_GAP)
-_PLAIN = _token_pattern(_SPACE)
+
+
+@functools.cache
+def _gap() -> re.Pattern:
+    """White space and comments (any number, maybe none)."""
+    return re.compile(_GAP)
+
+
+@functools.cache
+def _tokens(plain: bool) -> re.Pattern:
+    """:func:`_token_pattern` with gaps of white space only (``plain``) or any gaps;
+    compiled on first use (see :func:`_key_patterns`)."""
+    return _token_pattern(_SPACE if plain else _GAP)
+
+
 _WIDTH = 18
 
 

@@ -62,7 +62,19 @@ def maker(cls):
     return built
 
 
-MAKERS = {cls: maker(cls) for cls in FIELDS}
+class _Makers(dict):
+    """``MAKERS[cls]``: the :func:`maker` of ``cls``, generated on its first use (a
+    check whose ASTs come from the parse cache builds no node, and generating all 74
+    at import was a third of this module's import)."""
+
+    def __missing__(self, cls):
+        if cls not in FIELDS:
+            raise KeyError(cls)
+        built = self[cls] = maker(cls)
+        return built
+
+
+MAKERS = _Makers()
 
 
 def unquote(text: str) -> str:

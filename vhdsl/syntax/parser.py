@@ -27,7 +27,6 @@ from vhdsl.syntax.driver import FastParser
 from vhdsl.syntax.frames import read_frame_table
 from vhdsl.syntax.keys import _new_key_decl, _new_quantity, KeyRun, read_key, read_run  # noqa: F401 - the makers for tests
 from vhdsl.syntax.grammar import grammar_text
-from vhdsl.syntax.joints import read_joint
 from vhdsl.syntax.lexer import VhLexer
 from vhdsl.syntax.nodes import FIELDS, make, maker, new_span, recode, unquote
 
@@ -537,6 +536,17 @@ def _read_run(text: str, position: int):
     """The KeyRun of the simple keys from ``position`` on and where it ends, or None
     (the key there is parsed token by token)."""
     return read_run(text, position, _builder.source.path)
+
+
+def read_joint(text: str, position: int, path: str):
+    """:func:`vhdsl.syntax.joints.read_joint`, imported by the first joint statement
+    parsed, which rebinds this name to it: compiling the joint reader's patterns was
+    the biggest part of importing the parser (about 80 ms of CPU at load 17, more than
+    lark's import), and a file with no joint (a motion) never needs them."""
+    global read_joint
+    from vhdsl.syntax.joints import read_joint
+
+    return read_joint(text, position, path)
 
 
 def _read_joint(text: str, position: int):
