@@ -17,7 +17,10 @@ by the warm-up: a repeated check, answered by the check results cache (its usual
 state: the editor's save hook, pre-commit and CI re-check files that did not change);
 with that cache off (``VHC_NO_CACHE=check``: the file is checked, its parse and the
 stdlib's from the parse cache — the first check after an edit of another module);
-and with both off (``VHC_NO_CACHE=1``: every file parsed, lark imported). The
+**edited**: a copy of walk.vh with a new comment before each run, both caches on
+(the first check after the user edits the file: its parse, with lark, and its check
+are misses, the stdlib humanoid's parse a hit); and with both caches off
+(``VHC_NO_CACHE=1``: every file parsed, lark imported). The
 bytecode of vhdsl and of the measured Python's site-packages is compiled first, as
 ``pip install`` does on a user's machine (with ``PYTHONDONTWRITEBYTECODE`` set, as on
 this project's machines, every run would otherwise compile numpy, pydantic, lark and
@@ -44,14 +47,25 @@ GOAL_MS = 200.0
 WALK = str(ROOT / "examples" / "walk.vh")
 
 
-def commands(python: str) -> list:
+EDITED = "vhc check walk.vh (edited)"
+
+
+def commands(python: str, edited: str) -> list:
     return [
         ("python -c pass", [python, "-c", "pass"], {}),
         ("vhc --version", [python, "-m", "vhdsl", "--version"], {}),
         ("vhc check walk.vh (repeated)", [python, "-m", "vhdsl", "check", "-q", WALK], {}),
         ("vhc check walk.vh (parse cache)", [python, "-m", "vhdsl", "check", "-q", WALK], {"VHC_NO_CACHE": "check"}),
+        (EDITED, [python, "-m", "vhdsl", "check", "-q", edited], {}),
         ("vhc check walk.vh (no cache)", [python, "-m", "vhdsl", "check", "-q", WALK], {"VHC_NO_CACHE": "1"}),
     ]
+
+
+def edit(path: str, n: int) -> None:
+    """A copy of walk.vh at ``path`` with a comment of its own (``n``): bytes that no
+    cache has seen, as after a user's edit (its parse and check are misses, the
+    stdlib humanoid's parse a hit)."""
+    Path(path).write_text(Path(WALK).read_text() + f"// edit {n}\n")
 
 
 def installed_python(folder: str) -> str:
@@ -94,7 +108,8 @@ def imported(argv, env) -> list[str]:
 def main() -> int:
     args = [a for a in sys.argv[1:] if a != "--installed"]
     runs = int(args[0]) if args else 20
-    with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as venv:
+    with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as venv, tempfile.TemporaryDirectory() as work:
+        edited, edits = str(Path(work) / "walk.vh"), 0
         base_env = dict(os.environ, VHC_CACHE_DIR=cache)
         base_env.pop("VHC_NO_CACHE", None)
         if "--installed" in sys.argv:
@@ -103,17 +118,23 @@ def main() -> int:
             python, where = sys.executable, f"this checkout (PYTHONPATH), {sys.executable}"
             base_env["PYTHONPATH"] = str(ROOT)
         compile_everything(python)
-        table = commands(python)
+        table = commands(python, edited)
         envs = {label: dict(base_env, **extra) for label, _, extra in table}
         for label, argv, _ in table:  # warm the file cache, lark's table cache and the parse cache
+            edits += 1
+            edit(edited, edits)
             run(argv, envs[label])
         walls = {label: [] for label, _, _ in table}
         cpus = {label: [] for label, _, _ in table}
         for _ in range(runs):
             for label, argv, _ in table:
+                if label == EDITED:
+                    edits += 1
+                    edit(edited, edits)
                 wall, cpu = run(argv, envs[label])
                 walls[label].append(wall)
                 cpus[label].append(cpu)
+        edit(edited, edits + 1)
         heavy = {label: ", ".join(imported(argv, envs[label])) or "none" for label, argv, _ in table}
     load = " ".join(f"{x:.2f}" for x in os.getloadavg())
     print(f"goal: `vhc check examples/walk.vh` ≤ {GOAL_MS:.0f} ms wall on an idle machine; anchor: `python -c pass`, same run")
@@ -126,7 +147,7 @@ def main() -> int:
         wall, cpu = statistics.median(walls[label]), statistics.median(cpus[label])
         extra = ("", "", "") if label == anchor else (f"+{(wall - base_wall) * 1e3:.0f} ms", f"+{(cpu - base_cpu) * 1e3:.0f} ms", f"{cpu / base_cpu:.1f}x")
         print(f"{label:32}{wall * 1e3:7.1f} ms{cpu * 1e3:7.1f} ms{extra[0]:>15}{extra[1]:>14}{extra[2]:>14}  {heavy[label]}")
-    for label in ("vhc check walk.vh (repeated)", "vhc check walk.vh (parse cache)"):
+    for label in ("vhc check walk.vh (repeated)", "vhc check walk.vh (parse cache)", EDITED):
         wall, cpu = statistics.median(walls[label]), statistics.median(cpus[label])
         verdict = "met" if wall * 1e3 <= GOAL_MS else "not met"
         print(f"goal, {label}: {wall * 1e3:.0f} ms wall ({verdict} in this run; load decides: wall counts only on an idle machine), CPU {cpu / base_cpu:.1f}x the anchor")
