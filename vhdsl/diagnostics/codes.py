@@ -18,6 +18,7 @@ A code is never reused for another meaning once released.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from vhdsl.diagnostics.model import Diagnostic, Label, Severity
@@ -198,10 +199,12 @@ def diagnostic(
     *,
     label: str = "",
     labels: tuple[Label, ...] | list[Label] = (),
-    help: str = "",
+    help: str | Callable[[], str] = "",
     severity: Severity | None = None,
 ) -> Diagnostic:
-    """Build a diagnostic with the code's default severity (unless overridden)."""
+    """Build a diagnostic with the code's default severity (unless overridden). ``help``
+    may be a function giving the help line when it is first read (see
+    :class:`~vhdsl.diagnostics.model.Diagnostic`)."""
     row = CODES[code]
     return Diagnostic(code, severity or row.severity, message, span, label, tuple(labels), help)
 

@@ -4,11 +4,15 @@ A :class:`Diagnostic` is data only: a stable code, a severity, a message, the pr
 span it points at, optional secondary labels (other spans with a short note), and an
 optional help line. Renderers in this package turn a list of them into text, JSON and
 (later) other formats; they never change them.
+
+The help line may be given as a function that computes it (see :attr:`Diagnostic.help`):
+a file with 100,000 unknown names prints 200 diagnostics, so a did-you-mean that costs
+a search of the joints is paid for the 200 that are shown, not for all of them.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import TYPE_CHECKING
@@ -43,6 +47,14 @@ class Diagnostic:
     ``message`` (one sentence, no trailing period), ``span`` (the primary location;
     ``None`` only for problems without a file, such as a missing input path),
     ``label`` (text under the primary caret), ``labels`` (secondary spans), ``help``.
+
+    ``help`` is always read as a string. It may be *given* as a function of no
+    arguments returning the string (a :class:`vhdsl.diagnostics.suggest.Suggestion`,
+    say): it is then called on the first read, once, and its result kept in place of
+    it. Equality, hashing, ``repr``, :func:`dataclasses.replace` and pickling all read
+    the string, so a diagnostic with a deferred help line behaves as the same
+    diagnostic given the string. The function must give the same answer whenever it
+    is called: what it looks at is fixed when the diagnostic is made.
     """
 
     code: str
@@ -51,11 +63,35 @@ class Diagnostic:
     span: Span | None
     label: str = ""
     labels: tuple[Label, ...] = ()
-    help: str = ""
+    help: str | Callable[[], str] = ""  # read as a str always: see the docstring and _read_help
 
     @property
     def is_error(self) -> bool:
         return self.severity is Severity.ERROR
+
+    def __reduce__(self):
+        # By the string: a deferred help line (often a closure over a joint index)
+        # neither pickles nor should travel to the results cache or a lint worker's parent.
+        return (Diagnostic, (self.code, self.severity, self.message, self.span, self.label, self.labels, self.help))
+
+
+#: Where the ``help`` field is kept: the slot the dataclass made for it. The class's
+#: ``help`` attribute is replaced by a property over this slot, so the generated
+#: ``__init__`` (which sets each field through ``object.__setattr__``) stores what it is
+#: given, and each read resolves a function there into its string once.
+_HELP_SLOT = Diagnostic.__dict__["help"]
+
+
+def _read_help(self: Diagnostic) -> str:
+    value = _HELP_SLOT.__get__(self, Diagnostic)
+    if not callable(value):  # a str: as given
+        return value
+    text: str = value()
+    _HELP_SLOT.__set__(self, text)  # the frozen check is __setattr__'s: this is the slot
+    return text
+
+
+Diagnostic.help = property(_read_help, _HELP_SLOT.__set__, doc="The help line (\"\" for none), computed on first read when given as a function.")  # type: ignore[assignment]
 
 
 @dataclass(slots=True)

@@ -16,6 +16,11 @@ built on the first suggestion, so a file with no unknown name never pays for it.
 name further from every candidate of a big pool gets no suggestion, and a name that
 no candidate is near in length (an edit changes a length by one) is not looked up at
 all: 100,000 unknown parents `missingN` among joints `eN` cost nothing each.
+
+A diagnostic need not compute its suggestion when it is made: give it a
+:func:`suggestion` (``help=suggestion(name, suggester, otherwise)``), which runs only
+when the help line is read, by a renderer or the language server. Of 10,000 misspelt
+names, the text formats print 200 (:data:`vhdsl.diagnostics.render.MAX_PER_FILE`).
 """
 
 from __future__ import annotations
@@ -100,3 +105,27 @@ def did_you_mean(name: str, candidates: "Iterable[str] | Suggester") -> str:
     Pass a :class:`Suggester` when asking about many names against the same pool."""
     suggester = candidates if isinstance(candidates, Suggester) else Suggester(candidates)
     return suggester.suggest(name)
+
+
+class Suggestion:
+    """``did_you_mean(name, candidates) or otherwise``, computed when called: the help
+    of a diagnostic that is read only if the diagnostic is shown (see
+    :class:`~vhdsl.diagnostics.model.Diagnostic`). Fields: ``name``, ``candidates``
+    (a :class:`Suggester`, whose pool is fixed when it is made; any other iterable is
+    copied here, so a dict that grows later does not change the answer), ``otherwise``
+    (the help line when no candidate is close)."""
+
+    __slots__ = ("name", "candidates", "otherwise")
+
+    def __init__(self, name: str, candidates: "Iterable[str] | Suggester", otherwise: str = ""):
+        self.name = name
+        self.candidates = candidates if isinstance(candidates, Suggester) else tuple(candidates)
+        self.otherwise = otherwise
+
+    def __call__(self) -> str:
+        return did_you_mean(self.name, self.candidates) or self.otherwise
+
+
+def suggestion(name: str, candidates: "Iterable[str] | Suggester", otherwise: str = "") -> Suggestion:
+    """A deferred ``did_you_mean(name, candidates) or otherwise``, for ``help=``."""
+    return Suggestion(name, candidates, otherwise)

@@ -17,7 +17,7 @@ import numpy as np
 from vhdsl.diagnostics import Label, diagnostic
 from vhdsl.semantic import units
 from vhdsl.semantic.model import Key, Motion, Skeleton
-from vhdsl.diagnostics.suggest import did_you_mean
+from vhdsl.diagnostics.suggest import did_you_mean, suggestion
 from vhdsl.semantic.repeated import given_twice
 from vhdsl.semantic.units import ANGLE, CYCLE, FREQUENCY, LENGTH, TIME, EvalError, Scope
 from vhdsl.source import SourceFile, Span
@@ -68,8 +68,11 @@ class MotionBuilder:
                     "VH101",
                     f"skeleton `{skeleton.name}` has no joint `{ref.joint.value}`",
                     ref.joint.span,
-                    help=did_you_mean(ref.joint.value, _suggester(skeleton))
-                    or f"the joints of `{skeleton.name}` are listed by `vhc info`; declare the joint or fix the name",
+                    help=suggestion(
+                        ref.joint.value,
+                        _suggester(skeleton),
+                        f"the joints of `{skeleton.name}` are listed by `vhc info`; declare the joint or fix the name",
+                    ),
                 )
             )
             return None

@@ -18,7 +18,7 @@ import numpy as np
 from vhdsl.diagnostics import Diagnostic, Label, diagnostic
 from vhdsl.semantic import units
 from vhdsl.semantic.model import AXES, MAX_JOINT_DEPTH, Dof, Joint, Segment, Site, Skeleton
-from vhdsl.diagnostics.suggest import Suggester, did_you_mean
+from vhdsl.diagnostics.suggest import Suggester, did_you_mean, suggestion
 from vhdsl.semantic.repeated import given_twice
 from vhdsl.semantic.units import ANGLE, LENGTH, MASS, NONE, Scope, Value
 from vhdsl.source import Span
@@ -463,7 +463,7 @@ class SkeletonBuilder:
                         "VH101",
                         f"unknown parent joint `{joint.parent}`",
                         self._parent_span(joint, decls),
-                        help=did_you_mean(joint.parent, suggester) or "the parent must be a joint of the same skeleton",
+                        help=suggestion(joint.parent, suggester, "the parent must be a joint of the same skeleton"),
                     )
                 )
                 ok = False
@@ -554,8 +554,11 @@ class SkeletonBuilder:
                     "VH101",
                     f"cannot mirror unknown joint `{decl.joint.value}`",
                     decl.joint.span,
-                    help=did_you_mean(decl.joint.value, self._suggester(joints))
-                    or "`mirror` copies a joint declared above it in this skeleton, with its subtree; name one with an l_ or r_ prefix",
+                    help=suggestion(
+                        decl.joint.value,
+                        self._suggester(joints),
+                        "`mirror` copies a joint declared above it in this skeleton, with its subtree; name one with an l_ or r_ prefix",
+                    ),
                 )
             )
             return
