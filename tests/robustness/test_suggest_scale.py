@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import random
 
+import pytest
+
 from vhdsl.diagnostics import suggest
 from vhdsl.diagnostics.suggest import Suggester, did_you_mean
 
@@ -45,25 +47,28 @@ def test_a_big_pool_ranks_like_a_small_one():
                 assert f"`{name}`" in padded, (typo, whole, padded)
 
 
-def test_no_close_name_costs_a_bounded_number_of_look_ups(monkeypatch):
+class Counting:
+    """Wraps a suggester's key look-up (``_filed``) and counts the calls."""
+
+    def __init__(self, suggester: Suggester):
+        self.gets, self.inner = 0, suggester._filed
+        suggester._filed = self
+
+    def __call__(self, key):
+        self.gets += 1
+        return self.inner(key)
+
+
+def test_no_close_name_costs_a_bounded_number_of_look_ups():
     pool = [f"limb_{i:06d}" for i in range(20_000)]
     big = Suggester(pool)
-    index = big._index()
-
-    class Counting(dict):
-        gets = 0
-
-        def get(self, key, default=None):
-            Counting.gets += 1
-            return super().get(key, default)
-
-    big._deletions = Counting(index)
+    counting = Counting(big)
     assert big.suggest("missing_parent_name") == ""
     n = len("missing_parent_name")
-    assert Counting.gets <= 1 + n + n * n  # whatever the size of the pool
-    Counting.gets = 0
+    assert counting.gets <= 1 + n + n * n  # whatever the size of the pool
+    counting.gets = 0
     assert big.suggest("lmib_000123") == "did you mean `limb_000123`?"
-    assert Counting.gets <= 1 + len("lmib_000123")  # found one edit away: no second pass
+    assert counting.gets <= 1 + len("lmib_000123")  # found one edit away: no second pass
 
 
 def test_many_misspelt_joints_in_a_big_skeleton_each_get_their_suggestion(tmp_path):
@@ -86,21 +91,13 @@ def test_a_name_no_candidate_is_near_in_length_makes_no_look_ups():
     # (13 characters) cannot be near any of `e0`..`e19999` (2 to 6), so the index is
     # not even consulted; a name of a length in range still finds its neighbour.
     big = Suggester(f"e{i}" for i in range(20_000))
-
-    class Counting(dict):
-        gets = 0
-
-        def get(self, key, default=None):
-            Counting.gets += 1
-            return super().get(key, default)
-
-    big._deletions = Counting(big._index())
+    counting = Counting(big)
     for name in ("missing_12345", "e1234567890", "parent_of_e1"):
         assert big.suggest(name) == ""
-    assert Counting.gets == 0
+    assert counting.gets == 0
     assert "`e1234`" in big.suggest("e1234x")
     assert "`e12345`" in big.suggest("e1x2345")  # one extra character
-    assert Counting.gets > 0
+    assert counting.gets > 0
 
 
 def _deletions(word: str, k: int) -> set[str]:
@@ -130,3 +127,52 @@ def test_the_index_finds_what_the_deletion_neighbourhoods_define():
             expected = [c for c in pool if two & near[c]]
         assert big.nearby(name) == expected, name
 
+
+
+def _filed_by_definition(pool: list[str], key: str) -> set[str]:
+    """The candidates one character longer than ``key`` that become it with one deleted."""
+    return {c for c in pool if len(c) == len(key) + 1 and key in _deletions(c, 1)}
+
+
+@pytest.mark.parametrize("shape", ["random", "shared ends", "numbered"])
+def test_bisection_and_the_index_file_the_same_candidates(shape):
+    # _Length answers by bisection until its look-ups have cost about half an index,
+    # then by the index: both must give the definition's set, on pools whose names
+    # share little, share long beginnings and ends (big ranges), or are numbered.
+    rng = random.Random(hash(shape) % 1000)
+    if shape == "random":
+        pool = sorted({"".join(rng.choice("abc_") for _ in range(6)) for _ in range(600)})
+    elif shape == "shared ends":
+        pool = sorted({f"aa_{rng.randrange(1000):03d}_bb" for _ in range(600)} | {f"aa_{rng.randrange(100):02d}x_bb" for _ in range(60)})
+    else:
+        pool = [f"limb_{i:04d}" for i in range(0, 10_000, 7)]
+    groups: dict[int, list[str]] = {}
+    for c in pool:
+        groups.setdefault(len(c), []).append(c)
+    keys = set()
+    for c in rng.sample(pool, 60):
+        for k in _deletions(c, 1) | _deletions(c, 2):
+            keys.add(k)
+            keys.add(k[: len(k) // 2] + rng.choice("abx0_") + k[len(k) // 2 + 1 :])
+    for key in sorted(keys):
+        expected = _filed_by_definition(pool, key)
+        group = groups.get(len(key) + 1)
+        if group is None:
+            assert not expected
+            continue
+        bisecting, indexed = suggest._Length(group), suggest._Length(group)
+        indexed.index()
+        assert set(bisecting.filed(key)) == expected == set(indexed.filed(key)), key
+        assert bisecting.deletions is None  # a first look-up never builds the index
+
+
+def test_a_few_suggestions_build_no_index_and_many_build_it_once():
+    pool = [f"limb_{i:06d}" for i in range(50_000)]
+    big = Suggester(pool)
+    assert [big.suggest(f"lmib_{i:06d}") for i in range(200)] == [f"did you mean `limb_{i:06d}`?" for i in range(200)]
+    length = big._by_length[len("limb_000000")]
+    assert length.deletions is None  # what a file prints: bisection only
+    answers = [big.suggest(f"lmib_{i:06d}") for i in range(200, 6000)]
+    assert length.deletions is not None  # what JSON gives all of: the index, once
+    assert answers == [f"did you mean `limb_{i:06d}`?" for i in range(200, 6000)]
+    assert [Suggester(pool).suggest(f"lmib_{i:06d}") for i in range(5990, 6000)] == answers[-10:]  # bisected again
