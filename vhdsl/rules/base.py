@@ -125,6 +125,7 @@ class Context:
     config: object
     path: str
     _models: dict = field(default_factory=dict, repr=False)
+    _kinds: dict = field(default_factory=dict, repr=False)
 
     def skeletons(self) -> Iterator[Skeleton]:
         for name in self.program.local_skeletons:
@@ -153,14 +154,20 @@ class Context:
         return load_table(name) if name in TABLES else None
 
     def segment_kind(self, name: str) -> str | None:
-        from vhdsl.anthropometry import segment_kind
+        key = ("segment", name)
+        if key not in self._kinds:  # asked by several rules, for every segment
+            from vhdsl.anthropometry import segment_kind
 
-        return segment_kind(name, self.config.segment_kinds)
+            self._kinds[key] = segment_kind(name, self.config.segment_kinds)
+        return self._kinds[key]
 
     def joint_kind(self, name: str) -> str | None:
-        from vhdsl.anthropometry import joint_kind
+        key = ("joint", name)
+        if key not in self._kinds:
+            from vhdsl.anthropometry import joint_kind
 
-        return joint_kind(name, self.config.joint_kinds)
+            self._kinds[key] = joint_kind(name, self.config.joint_kinds)
+        return self._kinds[key]
 
     def model(self, skeleton: Skeleton):
         """The kinematic model of ``skeleton`` (from the FK IR), built once per file.

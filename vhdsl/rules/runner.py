@@ -91,9 +91,13 @@ def apply_config(diagnostics: list[Diagnostic], sources: dict, config: Config, u
     from vhdsl.rules.suppress import suppressions
 
     cache: dict[str, list] = {}
+    enabled: dict[str, bool] = {}  # per code: a structural file has 23,000 findings of one
+    severities: dict[tuple, object] = {}
     out = []
     for d in diagnostics:
-        if not config.enabled(d.code):
+        if d.code not in enabled:
+            enabled[d.code] = config.enabled(d.code)
+        if not enabled[d.code]:
             continue
         if d.span is not None and not d.code.startswith(UNSILENCEABLE) and d.span.path in sources:
             source = sources[d.span.path]
@@ -107,7 +111,10 @@ def apply_config(diagnostics: list[Diagnostic], sources: dict, config: Config, u
                     if used is not None:
                         used.update(hits)
                     continue
-        severity = config.severity_of(d.code, d.severity)
+        key = (d.code, d.severity)
+        if key not in severities:
+            severities[key] = config.severity_of(d.code, d.severity)
+        severity = severities[key]
         out.append(d if severity is d.severity else replace(d, severity=severity))
     return out
 

@@ -50,17 +50,29 @@ class OffsetLength(Rule):
 
     def check(self, ctx):
         tolerance = ctx.tolerance(self)
+        shown_tolerance = percent(tolerance)
         for skeleton in ctx.skeletons():
             joints = {j.name: j for j in skeleton.joints}
+            # In Python floats, left to right: the same numbers as np.linalg.norm and
+            # ndarray.dot of three floats give (OpenBLAS sums a 3-vector in order, no
+            # FMA; checked on 800,000 random vectors), at a tenth of the cost a joint —
+            # 24,000 joints of a structural file took 0.8 s through numpy.
+            directions: dict[str, list[tuple[float, float, float, object]]] = {}
             for joint in skeleton.joints:
                 if joint.mirror_of is not None or joint.placement not in ("vector", "dh") or joint.parent is None:
                     continue
-                distance = float(np.linalg.norm(joint.offset))
+                parent = joints[joint.parent]
+                if not parent.segments:
+                    continue
+                x, y, z = joint.offset.tolist()
+                distance = math.sqrt(x * x + y * y + z * z)
                 if distance < 1e-9:
                     continue
-                direction = joint.offset / distance
-                for segment in joints[joint.parent].segments:
-                    angle = math.acos(max(-1.0, min(1.0, float(direction @ segment.direction))))
+                dx, dy, dz = x / distance, y / distance, z / distance
+                if parent.name not in directions:
+                    directions[parent.name] = [(*s.direction.tolist(), s) for s in parent.segments]
+                for sx, sy, sz, segment in directions[parent.name]:
+                    angle = math.acos(max(-1.0, min(1.0, dx * sx + dy * sy + dz * sz)))
                     if angle > CONTINUES:
                         continue
                     gap = distance / segment.length - 1.0
@@ -68,7 +80,7 @@ class OffsetLength(Rule):
                         yield self.diagnostic(
                             f"`{joint.name}` is {number(distance)} m from `{joint.parent}` along its segment "
                             f"`{segment.name}`, which is {number(segment.length)} m long ({percent(abs(gap))} "
-                            f"{'beyond' if gap > 0 else 'short of'} its end; tolerance {percent(tolerance)})",
+                            f"{'beyond' if gap > 0 else 'short of'} its end; tolerance {shown_tolerance})",
                             joint.name_span,
                             labels=[Label(segment.spans.get("length", segment.span), "the segment's length")],
                             help="write `at end`, or make the offset and the length agree",

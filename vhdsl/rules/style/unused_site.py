@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
 from vhdsl.diagnostics.model import Label, Severity
 from vhdsl.rules._common import children_of
@@ -51,9 +51,17 @@ class UnusedSite(Rule):
             for joint in skeleton.joints:
                 if joint.mirror_of is not None:
                     continue
-                seen = []
-                for site in (s for segment in joint.segments for s in segment.sites):
-                    same = next((c for c in children.get(joint.name, []) if np.linalg.norm(c.offset - site.offset) < SAME_POINT), None)
+                sites = [s for segment in joint.segments for s in segment.sites]
+                if not sites:
+                    continue
+                # Points as Python floats, distances left to right: the numbers
+                # np.linalg.norm of the difference gives (see VH301), without a numpy
+                # call per pair (24,000 sites of a structural file took 0.26 s).
+                points = [(c, *c.offset.tolist()) for c in children.get(joint.name, [])]
+                seen: list = []
+                for site in sites:
+                    x, y, z = site.offset.tolist()
+                    same = next((c for c, cx, cy, cz in points if _distance(cx - x, cy - y, cz - z) < SAME_POINT), None)
                     if same is not None:
                         yield self.diagnostic(
                             f"site `{site.name}` is at the centre of joint `{same.name}`",
@@ -62,7 +70,7 @@ class UnusedSite(Rule):
                             help="use the joint, or move the site where no joint is",
                         )
                         continue
-                    twin = next((s for s in seen if np.linalg.norm(s.offset - site.offset) < SAME_POINT), None)
+                    twin = next((s for s, sx, sy, sz in seen if _distance(sx - x, sy - y, sz - z) < SAME_POINT), None)
                     if twin is not None:
                         yield self.diagnostic(
                             f"site `{site.name}` is at the same point as site `{twin.name}`",
@@ -71,4 +79,8 @@ class UnusedSite(Rule):
                             help="keep one of the two sites",
                         )
                         continue
-                    seen.append(site)
+                    seen.append((site, x, y, z))
+
+
+def _distance(x: float, y: float, z: float) -> float:
+    return math.sqrt(x * x + y * y + z * z)
