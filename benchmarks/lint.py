@@ -23,6 +23,12 @@ process start and imports, and the CPU time of the command and its workers. Ever
 must find the same (checked); printed: files per second, the speed-up over the first
 JOBS, the load average, and whether the goal was met in this run.
 
+The bytecode of vhdsl and of the Python's site-packages is compiled first, as ``pip
+install`` does on a user's machine: with ``PYTHONDONTWRITEBYTECODE`` set (as on this
+project's machines) every run's parent process would otherwise compile vhdsl's
+modules from source before forking its workers (about 0.3 s of CPU at load 20, all of
+it before the workers start).
+
 The parse cache is off for these runs (``VHC_NO_CACHE=1``: every file parsed, the
 cold case); one more row times the second JOBS with the cache warm (a cache folder of
 the benchmark's own, filled by a first run), the state of a repeated lint.
@@ -72,6 +78,15 @@ def variants(n: int, folder: Path, examples: list[Path]) -> list[Path]:
     return paths
 
 
+def compile_bytecode() -> None:
+    """Compile vhdsl's and site-packages' bytecode (as benchmarks/startup.py does)."""
+    import sysconfig
+
+    paths = {sysconfig.get_path("purelib"), sysconfig.get_path("platlib")}
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    subprocess.run([sys.executable, "-m", "compileall", "-q", *sorted(paths), str(ROOT / "vhdsl")], capture_output=True, env=env)
+
+
 def lint(folder: Path, jobs: str, env) -> tuple[float, float, str, int]:
     """(wall s, CPU s of the process and its workers, stdout, exit status)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -103,6 +118,7 @@ def main() -> int:
     job_counts = sys.argv[2].split(",") if len(sys.argv) > 2 else ["1", "2", "4"]
     m = int(sys.argv[3]) if len(sys.argv) > 3 else 24
     runs = 3
+    compile_bytecode()
     examples = sorted((ROOT / "examples").glob("*.vh"))
     solving = {p: solves(p) for p in examples}
     plain = [p for p in examples if not solving[p]]

@@ -225,7 +225,9 @@ def lint_paths(paths: list[str], config: Config | ConfigFinder, jobs: int | None
         gc.freeze()
         context = multiprocessing.get_context("fork")
     # Chunks of several files keep the pickling round trips few; map keeps the order.
-    chunk = max(1, min(16, len(jobs_list) // (jobs * 4)))
+    # At most 8 (about 80 ms of linting) and at least 16 chunks a worker: the last
+    # chunk is what one worker still lints while the others have finished.
+    chunk = max(1, min(8, len(jobs_list) // (jobs * 16)))
     try:
         with ProcessPoolExecutor(max_workers=jobs, initializer=initializer, mp_context=context) as pool:
             outcomes = itertools.chain(first, pool.map(_lint_one, jobs_list, chunksize=chunk))
