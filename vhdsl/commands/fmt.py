@@ -8,8 +8,9 @@ that would change, ``--diff`` prints a unified diff; both exit 1 if any would.
 
 A file with a syntax error is reported and left untouched (exit 1). Before anything is
 written, the result is parsed again and compared with the original (same AST, same
-comments); a difference is a bug in vhc, reported as VH902 (exit 2), and the file is
-left untouched.
+comments; key table rows printed from columns are compared with their source's
+tokens instead, see :mod:`vhdsl.format.key_check`); a difference is a bug in vhc,
+reported as VH902 (exit 2), and the file is left untouched.
 """
 
 from __future__ import annotations
