@@ -35,6 +35,19 @@ class Node(BaseModel):
 
     span: Span = Field(repr=False)
 
+    # Attributes are set as on any Python object, not through pydantic's __setattr__
+    # (and __delattr__, which shares its type slot): that is what lets a node's
+    # constructor in .nodes set its fields with plain attribute stores, about a tenth
+    # of the cost of a call to object.__setattr__ each (the AST of a big skeleton file
+    # is millions of nodes, each set field by field). Without validate_assignment,
+    # pydantic's __setattr__ only stored the value, added the name to the node's
+    # fields set (which a parsed node shares with every node of its class, and which
+    # holds every field already) and refused a name that is not a field; a name that
+    # is not a field is now stored like any attribute, and ignored by ==, dumps and
+    # the JSON form, which read the fields only (tests/syntax/test_fast_path.py).
+    __setattr__ = object.__setattr__
+    __delattr__ = object.__delattr__
+
     def _fields(self):
         return tuple(getattr(self, name) for name in type(self).model_fields if name != "span")
 

@@ -45,16 +45,14 @@ def maker(cls):
     nodes), and no slower. A node built so is an ordinary node in every respect (its
     ``__dict__`` is made when something asks for it)."""
     names = list(cls.model_fields)
-    sets = "".join(f"    _set_(_node_, {name!r}, {name})\n" for name in names)
-    code = (
-        f"def make({', '.join(names)}):\n"
-        "    _node_ = _new_(cls_)\n"
-        f"{sets}"
-        "    _set_(_node_, '__pydantic_fields_set__', fields_set_)\n"
-        "    _set_(_node_, '__pydantic_extra__', None)\n"
-        "    _set_(_node_, '__pydantic_private__', None)\n"
-        "    return _node_\n"
-    )
+    slots = [("__pydantic_fields_set__", "fields_set_"), ("__pydantic_extra__", "None"), ("__pydantic_private__", "None")]
+    if cls.__setattr__ is object.__setattr__:
+        # A plain attribute store (ast.Node's __setattr__ is object's): the
+        # interpreter's specialised store, not a call of object.__setattr__.
+        sets = "".join(f"    _node_.{name} = {value}\n" for name, value in [*((n, n) for n in names), *slots])
+    else:
+        sets = "".join(f"    _set_(_node_, {name!r}, {value})\n" for name, value in [*((n, n) for n in names), *slots])
+    code = f"def make({', '.join(names)}):\n    _node_ = _new_(cls_)\n{sets}    return _node_\n"
     namespace = {"_new_": _new, "_set_": _set, "cls_": cls, "fields_set_": FIELDS[cls]}
     exec(code, namespace)  # noqa: S102 - the code is built from the class's field names only
     built = namespace["make"]
