@@ -211,6 +211,32 @@ def test_nodes_from_the_generated_makers_are_ordinary_nodes():
     assert key.to_json() == ast.KeyDecl(span=span, time=built, assignments=[]).to_json()
 
 
+def test_a_node_s_attributes_are_set_as_on_any_object():
+    """ast.Node's __setattr__ is object's (so the makers set fields with plain stores,
+    see vhdsl/syntax/nodes.py): a field assigned on a parsed node or a constructed one
+    is stored and seen by ==, the dumps and the JSON form; a name that is not a field
+    is stored too and seen by none of them; every node class keeps it."""
+    from vhdsl.source import Span
+    from vhdsl.syntax import ast
+    from vhdsl.syntax.nodes import FIELDS
+
+    assert all(cls.__setattr__ is object.__setattr__ and cls.__delattr__ is object.__delattr__ for cls in FIELDS)
+    span = Span("t.vh", 3, 9)
+    made = parser._new_quantity(span, 5.0, "deg")
+    built = ast.Quantity(span=span, value=5.0, unit="deg")
+    made.unit, built.unit = "rad", "rad"
+    assert made == built and made.unit == "rad" and made.model_dump()["unit"] == built.model_dump()["unit"] == "rad"
+    made.value = 6.0
+    assert made != built and made.to_json()["value"] == 6.0
+    made.value, made.note = 5.0, "not a field"
+    assert made == built and made.to_json() == built.to_json() and made.model_dump() == built.model_dump()
+    del made.note
+    assert not hasattr(made, "note") and made.model_fields_set == {"span", "value", "unit"}
+    joint = fast_parse(SKELETON).items[0].items[0]
+    joint.name.value = "hips"
+    assert joint.to_json()["name"]["value"] == "hips" and joint.name == ast.Ident(span=span, value="hips")
+
+
 GAPS = ["", " ", "\t", "\n", "\r\n", "\r", " // c\n", "// x // y\n", "/* c */", "/***/", "/* a /* b **/", "/*\n*/", " /* * / */ "]
 
 
@@ -360,7 +386,10 @@ def accepted_joints(joints: list[str]) -> list[str]:
     return ok
 
 
-STRUCTURAL_GAPS = ["", " ", "\t", "\n", "\r\n", "\r", " // c\n", "// x // y\n", "/* c */", "/***/", "/* a /* b **/", "/*\n*/", " /* * / */ ", " // é — ∑\n", "/* 😀 */"]
+STRUCTURAL_GAPS = [
+    "", " ", "\t", "\n", "\r\n", "\r", " // c\n", "// x // y\n", "/* c */", "/***/", "/* a /* b **/", "/*\n*/", " /* * / */ ",
+    " // é — ∑\n", "/* 😀 */", "/* a *//* b */", " /* a */ // b\n  /**/\t", "\f ", "//\n//\n", "/* x */\r\n\t/* y */ ",
+]
 
 
 @pytest.mark.parametrize("seed", range(6))

@@ -36,7 +36,13 @@ from vhdsl.syntax import ast
 from vhdsl.syntax.nodes import maker, new_span, recode, unquote
 
 _W = r"(?![A-Za-z0-9_])"
-_GAP = r"(?:[ \t\r\n\f\ufeff]|//[^\r\n]*(?![^\r\n])|/\*[^*]*\*+(?:[^/*][^*]*\*+)*/)*"
+# The lexer's gap: white space and comments. Written as a run of white space, then any
+# comments each with the white space after it, all possessive: the regex engine takes
+# a run of white space as one step (a loop over a three-way alternative costs about
+# twice as much per match), and never gives back part of a gap, which nothing after a
+# gap could start with anyway (a word, a number, punctuation).
+_SPACE = r"[ \t\r\n\f\ufeff]*+"
+_GAP = rf"{_SPACE}(?:(?://[^\r\n]*+|/\*[^*]*\*+(?:[^/*][^*]*\*+)*/){_SPACE})*+"
 _NAME = rf"[A-Za-z_][A-Za-z0-9_]*{_W}"
 # The lexer's NUMBER, and never a shorter reading of it (`1.5` of `1.5e3`, `1` of `1.`).
 _NUMBER = r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?(?![0-9.]|[eE][+-]?[0-9])"
