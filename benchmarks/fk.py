@@ -140,6 +140,10 @@ def main(argv=None) -> int:
             wall[label].append(time.perf_counter() - start)
             cpu[label].append(time.process_time() - start_cpu)
             del out
+    # The same ratio taken round by round (the two runs of a round are a second apart,
+    # so they share the machine's load, which drifts over a run of several minutes).
+    base = "vhdsl forward(q)"
+    paired = statistics.median(c / b for c, b in zip(cpu['vhdsl forward(q, layout="C")'], cpu[base]))
 
     mujoco_label = variants[0][0]
     print("goals (issue 15): forward(q) >= 4x the MuJoCo loop (median); layout=\"C\" <= 1.2x forward(q)'s own time; anchor: the MuJoCo per-frame loop, same run")
@@ -153,7 +157,6 @@ def main(argv=None) -> int:
             mw, mc = wall[mujoco_label], cpu[mujoco_label]
             line += f"   {min(mw) / min(w):6.2f}x {statistics.median(mw) / statistics.median(w):6.2f}x {statistics.median(mc) / statistics.median(c):6.2f}x"
         print(line)
-    base = "vhdsl forward(q)"
     for label in ('vhdsl forward(q, layout="C")', "forward(q) + np.ascontiguousarray"):
         print(
             f"{label} / forward(q): wall median {statistics.median(wall[label]) / statistics.median(wall[base]):.2f}x, "
@@ -163,7 +166,7 @@ def main(argv=None) -> int:
     cpu_ratio = statistics.median(cpu[mujoco_label]) / statistics.median(cpu[base])
     c_ratio = statistics.median(cpu['vhdsl forward(q, layout="C")']) / statistics.median(cpu[base])
     print(f"goal 1, >= 4x: {ratio:.2f}x wall median, {cpu_ratio:.2f}x CPU median ({'holds' if min(ratio, cpu_ratio) >= 4 else 'not met'} in this run)")
-    print(f"goal 2, <= 1.2x: {c_ratio:.2f}x CPU median ({'holds' if c_ratio <= 1.2 else 'not met'} in this run)")
+    print(f"goal 2, <= 1.2x: {c_ratio:.2f}x CPU median ({'holds' if c_ratio <= 1.2 else 'not met'} in this run); median of the per-round ratios {paired:.2f}x")
     print(f"max |position difference| {difference:.2e} m")
     if args.check is not None and ratio < args.check:
         print(f"vhdsl is {ratio:.2f}x faster (wall, median), less than the required {args.check:g}x", file=sys.stderr)
