@@ -293,7 +293,11 @@ class SkeletonIR:
 
     @cached_property
     def _rest_pose(self) -> ForwardResult:
-        rest = self.forward(np.zeros(len(self.dofs)))
+        from vhdsl.ir.rest import rest_pose
+
+        # Without the plan when it can (vhdsl.ir.rest: the same doubles): a compile of a
+        # skeleton with no motion then never builds one.
+        rest = rest_pose(self) or self.forward(np.zeros(len(self.dofs)))
         rest._positions.setflags(write=False)
         rest._rotations.setflags(write=False)
         return rest
