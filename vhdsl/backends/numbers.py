@@ -68,6 +68,26 @@ def shortest(values, sep: str = " ") -> str:
     return sep.join(out)
 
 
+def shortest_rows(values, sep: str = " ") -> list[str]:
+    """:func:`shortest` of each row of ``values`` (N, k), one conversion for all of
+    them: a joint tree's centres or limits without a numpy call per joint."""
+    rows = np.asarray(values, dtype=float)
+    if not len(rows):
+        return []
+    flat = rows.reshape(len(rows), -1)
+    if not np.isfinite(flat).all():
+        bad = flat[~np.isfinite(flat)][0]
+        raise ValueError(f"cannot write {bad} as a number")
+    out = []
+    for row in flat.tolist():
+        texts = []
+        for v in row:
+            text = "0" if v == 0.0 else repr(v)
+            texts.append(text[:-2] if text.endswith(".0") else text)
+        out.append(sep.join(texts))
+    return out
+
+
 def length_decimals(height: float) -> int:
     """Decimals for lengths in metres on a body ``height`` m tall: 6, plus one per
     factor of ten below 1 m (a 1 cm figure gets 8), at most :data:`MAX_DECIMALS`."""

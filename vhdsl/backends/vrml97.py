@@ -34,7 +34,10 @@ PROTOs, which the file declares (VRML97 has no H-Anim nodes of its own):
 
 from __future__ import annotations
 
+from markupsafe import Markup
+
 from vhdsl.backends import numbers
+from vhdsl.backends.animation import axis_angle
 from vhdsl.backends.scene import Options, bone_rotation, bone_scale, build_world, motion_contexts, vrml_string, world_context
 from vhdsl.backends.templating import render
 from vhdsl.backends.tree import walk
@@ -50,6 +53,10 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
     """The template context for ``skeleton`` and its motions."""
     world = build_world(skeleton, motion_irs, sources=sources, options=options)
     fmt, where, bone = world.fmt, world.where, world.bone
+    # Every joint's offset and rest rotation as text at once: the same shortest
+    # round-trip text as Format.exact_vec / exact_rotation, without numpy calls per joint.
+    translations = numbers.shortest_rows(skeleton.offsets)
+    rotations = numbers.shortest_rows(axis_angle(skeleton.rest_rotations)) if len(skeleton.joints) else []
 
     def joint_context(index: int, depth: int) -> dict:
         j = skeleton.joints[index]
@@ -74,8 +81,8 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             "def": j.name,
             "where": where.where(j.span),
             "pad": "    " * depth,
-            "translation": fmt.exact_vec(j.offset),
-            "rotation": fmt.exact_rotation(j.rest_rotation),
+            "translation": Markup(translations[index]),
+            "rotation": Markup(rotations[index]),
             "segments": segs,
             "close": False,
         }

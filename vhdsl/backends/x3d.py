@@ -42,6 +42,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from markupsafe import Markup
 
 from vhdsl import hanim
 from vhdsl.backends import names, numbers
@@ -83,6 +84,46 @@ def joint_limits(skeleton, joint) -> tuple[np.ndarray, np.ndarray] | None:
     return (np.array(lower), np.array(upper)) if limited else None
 
 
+def limit_texts(skeleton) -> list[tuple[str, str] | None]:
+    """Per joint, the (llimit, ulimit) text of :func:`joint_limits` or None, for every
+    joint at once: the DOFs' arrays in a few numpy passes (one per rank of a rotation
+    DOF within its joint, so that a later DOF on the same axis wins, as there), the
+    text in one :func:`~vhdsl.backends.numbers.shortest_rows` call."""
+    J = len(skeleton.joints)
+    rotation = np.array([k == "rotation" for k in skeleton.dof_kind], dtype=bool)
+    joint_of = np.asarray(skeleton.dof_joint, dtype=np.int64)[rotation]
+    axis = np.asarray(skeleton.dof_axis, dtype=float).reshape(-1, 3)[rotation]
+    limits = np.asarray(skeleton.dof_limits, dtype=float).reshape(-1, 2)[rotation]
+    size = np.abs(axis)
+    k = np.argmax(size, axis=1)  # the first largest component, as list.index(max)
+    rows = np.arange(len(k))
+    oblique = np.abs(size[rows, k] - 1.0) > 1e-12
+    flip = axis[rows, k] < 0
+    lo = np.where(flip, -limits[:, 1], limits[:, 0])
+    hi = np.where(flip, -limits[:, 0], limits[:, 1])
+    finite_lo, finite_hi = np.isfinite(lo), np.isfinite(hi)
+    lo = np.where(finite_lo, lo, -math.pi)
+    hi = np.where(finite_hi, hi, math.pi)
+    lower, upper = np.zeros((J, 3)), np.zeros((J, 3))
+    limited = np.zeros(J, dtype=bool)
+    limited[joint_of[finite_lo | finite_hi]] = True
+    limited[joint_of[oblique]] = False  # an oblique axis: no per-axis limits at all
+    rank = np.zeros(len(k), dtype=np.int64)  # which rotation DOF of its joint each is
+    seen: dict[int, int] = {}
+    for i, j in enumerate(joint_of.tolist()):
+        rank[i] = seen.get(j, 0)
+        seen[j] = rank[i] + 1
+    for r in range(int(rank.max(initial=-1)) + 1):
+        at = rank == r
+        lower[joint_of[at], k[at]] = lo[at]
+        upper[joint_of[at], k[at]] = hi[at]
+    which = np.flatnonzero(limited)
+    out: list[tuple[str, str] | None] = [None] * J
+    for j, low, high in zip(which.tolist(), numbers.shortest_rows(lower[which]), numbers.shortest_rows(upper[which])):
+        out[j] = (low, high)
+    return out
+
+
 def hanim_name(kind: str, name: str, version: str, *, claims_loa: bool = False) -> str | None:
     """The ``name`` field X3D ``version`` gets for the ``kind`` ("joint" or "segment")
     whose .vh name is ``name``; None means write no ``name`` (see the module docstring)."""
@@ -120,6 +161,10 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
     # np.allclose(Q[j], I, atol=1e-12) for every joint at once: |Q - I| <= 1e-12 + 1e-5 |I|
     eye = np.eye(3)
     turned_frames = ~np.all(np.abs(Q - eye) <= 1e-12 + 1e-5 * eye, axis=(1, 2))
+    # Every joint's centre and limits as text at once (numbers.shortest_rows), not a
+    # numpy conversion per joint.
+    centres = numbers.shortest_rows(c)
+    limit_text = limit_texts(skeleton)
     order = {"joints": [], "segments": [], "sites": []}
     claims_loa = spec["has_loa"] and LOA_PROFILES.get(skeleton.profile or "", -1) >= 0
     written: set[str] = set()  # names already written: one H-Anim name, one element
@@ -146,13 +191,13 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
         joint_name, joint_meta = field_name("joint", j.name)
         joint_names[index] = joint_name
         Qj, cj = Q[index], c[index]
-        limits = joint_limits(skeleton, j)
+        limits = limit_text[index]
         limit_ctx = None
         if limits is not None:
             turned = bool(turned_frames[index])
             limit_ctx = {
-                "lower": numbers.shortest(limits[0]),
-                "upper": numbers.shortest(limits[1]),
+                "lower": limits[0],
+                "upper": limits[1],
                 "orientation": fmt.exact_rotation(Qj) if turned else None,
             }
         segs = []
@@ -198,7 +243,7 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
             "where": where.where(j.span),
             "pad": "      " + "  " * depth,
             "cpad": "    " + "    " * depth,
-            "center": fmt.exact_vec(cj),
+            "center": Markup(centres[index]),
             "limits": limit_ctx,
             "segments": segs,
             "container": "skeleton" if depth == 0 else None,
@@ -253,7 +298,11 @@ def build(skeleton, motion_irs, *, source: str, title: str, sources=None, option
 
 def emit(skeleton, motion_irs, **kw) -> str:
     """X3D XML text for ``skeleton`` animated by ``motion_irs`` (see :func:`build`)."""
-    return render("x3d.x3d.j2", build(skeleton, motion_irs, **kw), xml=True)
+    from vhdsl.backends.x3d_tree import joint_tree
+
+    context = build(skeleton, motion_irs, **kw)
+    context["joint_tree"] = Markup(joint_tree(context["nodes"], context["humanoid"], context["bone"], context["metadata_name"]))
+    return render("x3d.x3d.j2", context, xml=True)
 
 
 def emit_classic(skeleton, motion_irs, **kw) -> str:
