@@ -59,6 +59,9 @@ def _check(path, params, stdin, options):
     if path == STDIN:
         _, diagnostics, sources = analyze_path(path, params, stdin, options)
         return diagnostics, sources
+    if results.folder() is None:  # the cache is off: nothing to look up, nothing to record
+        _, diagnostics, sources = analyze_path(path, params, stdin, options)
+        return diagnostics, sources
     hit = results.lookup(path, params, options)
     if hit is not None:
         return hit

@@ -20,12 +20,15 @@ from vhdsl.semantic import units
 from vhdsl.semantic.model import AXES, MAX_JOINT_DEPTH, Dof, Joint, Segment, Site, Skeleton
 from vhdsl.diagnostics.suggest import Suggester, did_you_mean, suggestion
 from vhdsl.semantic.repeated import given_twice
-from vhdsl.semantic.units import ANGLE, LENGTH, MASS, NONE, Scope, Value
+from vhdsl.semantic.units import ANGLE, LENGTH, MASS, NONE, Scope, Value, quick_si
 from vhdsl.source import Span
 from vhdsl.syntax import ast
 
 DOWN = np.array([0.0, -1.0, 0.0])
 MIRROR = np.diag([-1.0, 1.0, 1.0])
+IDENTITY = np.eye(3)
+#: Each DOF axis letter's unit vector, copied for each DOF (the model's arrays are its own).
+AXIS_ARRAYS = {letter: np.array(axis) for letter, axis in AXES.items()}
 
 
 def rotation_matrix(axis, angle: float) -> np.ndarray:
@@ -66,10 +69,34 @@ class SkeletonBuilder:
         self.report = report
         self.scope = Scope({})
         self.names: dict[str, ast.Node] = {}  # joint/segment/site name -> its Ident
+        #: units.quick_units of the scope, once the parameters are known (see _expect).
+        self.quick: dict = {}
 
     # ------------------------------------------------------------------ helpers
     def _eval(self, fn, *args, default=None):
         return units.or_report(self.report, fn, *args, default=default)
+
+    # A joint has about ten numbers: most are one number with a unit of the right kind,
+    # which units.quick_si reads at once. Anything else, and every problem, goes the
+    # general way (units.expect), with the property's name for its message: the
+    # template ``what`` is formatted with ``names`` only then.
+    def _expect(self, node, dim, what: str, *names, default=None):
+        """``node``'s SI value of kind ``dim``; ``default`` after reporting why not."""
+        si = quick_si(node, dim, self.quick)
+        if si is not None:
+            return si
+        return self._general(node, dim, what, *names, default=default)
+
+    def _general(self, node, dim, what: str, *names, default=None):
+        """:meth:`_expect` the general way (when units.quick_si returned None)."""
+        return self._eval(units.expect, node, self.scope, dim, what.format(*names), default=default)
+
+    def _expect_vector(self, vector: ast.Vector, dim, what: str, *names):
+        """``vector``'s three SI components of kind ``dim``; None after reporting why not."""
+        value = units.quick_vector(vector, dim, self.quick)
+        if value is not None:
+            return value
+        return self._eval(units.expect_vector, vector, self.scope, dim, what.format(*names))
 
     def _declare(self, ident: ast.Ident, kind: str) -> bool:
         first = self.names.get(ident.value)
@@ -136,6 +163,7 @@ class SkeletonBuilder:
                 value = Value(1.75 if name == "height" else 70.0, expected)
             self.scope.params[name] = value
             values[name] = value.si
+        self.quick = units.quick_units(self.scope)
         return values
 
     def _override(self, name: str, default: Value) -> Value:
@@ -176,13 +204,20 @@ class SkeletonBuilder:
                     )
                     continue
                 seen[spec.axis] = spec
-                kind = "rotation" if spec.axis[0] == "r" else "translation"
-                dim = ANGLE if kind == "rotation" else LENGTH
+                if spec.axis[0] == "r":
+                    kind, dim = "rotation", ANGLE
+                else:
+                    kind, dim = "translation", LENGTH
                 lo, hi = -math.inf, math.inf
-                if spec.limits is not None:
-                    what = f"a limit of {joint_name}.{spec.axis}"
-                    lo = self._eval(units.expect, spec.limits.lo, self.scope, dim, what, default=-math.inf)
-                    hi = self._eval(units.expect, spec.limits.hi, self.scope, dim, what, default=math.inf)
+                limits = spec.limits
+                if limits is not None:
+                    # _expect spelt out: the general way only when quick_si cannot say
+                    lo = quick_si(limits.lo, dim, self.quick)
+                    if lo is None:
+                        lo = self._general(limits.lo, dim, "a limit of {}.{}", joint_name, spec.axis, default=-math.inf)
+                    hi = quick_si(limits.hi, dim, self.quick)
+                    if hi is None:
+                        hi = self._general(limits.hi, dim, "a limit of {}.{}", joint_name, spec.axis, default=math.inf)
                     if lo > hi:
                         self.report(
                             diagnostic(
@@ -198,92 +233,101 @@ class SkeletonBuilder:
                     Dof(
                         spec.axis,
                         kind,
-                        np.array(AXES[spec.axis[1]]),
+                        AXIS_ARRAYS[spec.axis[1]].copy(),
                         (lo, hi),
                         spec.span,
-                        spec.limits.span if spec.limits else None,
+                        limits.span if limits is not None else None,
                     )
                 )
         return out
 
-    def _positive(self, node, dim, what: str) -> float | None:
+    def _positive(self, node, dim, what: str, name: str) -> float | None:
         """``node``'s value in SI when it is of kind ``dim`` and positive; else None,
-        after reporting why (``what`` names the quantity in both messages)."""
-        value = self._eval(units.expect, node, self.scope, dim, what)
+        after reporting why (``what.format(name)`` names the quantity in both messages)."""
+        value = quick_si(node, dim, self.quick)
+        if value is not None and value > 0:
+            return value
+        if value is None:
+            value = self._general(node, dim, what, name)
         if value is not None and value <= 0:
-            self.report(diagnostic("VH112", f"{what} must be positive", node.span, help="lengths and masses of a body are positive quantities"))
+            self.report(diagnostic("VH112", f"{what.format(name)} must be positive", node.span, help="lengths and masses of a body are positive quantities"))
             return None
         return value
 
-    def unit_vector(self, vector: ast.Vector, what: str) -> np.ndarray | None:
-        v = self._eval(units.expect_vector, vector, self.scope, NONE, what)
+    def unit_vector(self, vector: ast.Vector, what: str, name: str) -> np.ndarray | None:
+        """``vector`` scaled to length 1; None after reporting why not
+        (``what.format(name)`` names it in messages)."""
+        v = self._expect_vector(vector, NONE, what, name)
         if v is None:
             return None
         v = np.array(v)
         norm = float(np.linalg.norm(v))
         if norm < 1e-12:
-            self.report(diagnostic("VH112", f"{what} must not be the zero vector", vector.span, help="give a direction, e.g. `(0, -1, 0)`"))
+            self.report(diagnostic("VH112", f"{what.format(name)} must not be the zero vector", vector.span, help="give a direction, e.g. `(0, -1, 0)`"))
             return None
         return v / norm
 
     def segment(self, decl: ast.SegmentDecl, joint_name: str) -> Segment | None:
         if not self._declare(decl.name, "segment"):
             return None
+        name = decl.name.value
         seen: dict[type, ast.Node] = {}
-        segment = Segment(decl.name.value, joint_name, 0.0, DOWN.copy(), decl.span)
+        spans: dict[str, Span] = {}
         sites: list[ast.SiteDecl] = []
+        # The properties, gathered first: the Segment is made once they are known.
+        length, direction, mass, com, gyration, about, original = 0.0, None, None, None, None, "com", None
         for item in decl.items:
-            if isinstance(item, ast.SiteDecl):
+            # Every AST class derives from Node directly: the type is the kind of item.
+            kind = type(item)
+            if kind is ast.SiteDecl:
                 sites.append(item)
                 continue
-            if type(item) in seen:
-                self._duplicate_property(item, seen[type(item)])
+            first = seen.get(kind)
+            if first is not None:
+                self._duplicate_property(item, first)
                 continue
-            seen[type(item)] = item
-            name = type(item).__name__.removesuffix("Decl").lower()
-            segment.spans[name] = item.span
-            if isinstance(item, ast.OriginalDecl):
-                segment.original = item.name
-            elif isinstance(item, ast.LengthDecl):
-                length = self._positive(item.value, LENGTH, f"the length of `{decl.name.value}`")
-                if length is not None:
-                    segment.length = length
-            elif isinstance(item, ast.DirectionDecl):
-                direction = self.unit_vector(item.value, f"the direction of `{decl.name.value}`")
-                if direction is not None:
-                    segment.direction = direction
-            elif isinstance(item, ast.MassDecl):
-                mass = self._positive(item.value, MASS, f"the mass of `{decl.name.value}`")
-                if mass is not None:
-                    segment.mass = mass
-            elif isinstance(item, ast.ComDecl):
-                com = self._eval(units.expect, item.value, self.scope, NONE, f"the centre of mass of `{decl.name.value}`")
-                if com is not None:
-                    if not 0.0 <= com <= 1.0:
+            seen[kind] = item
+            spans[_PROPERTY_NAMES.get(kind) or _property_name(kind)] = item.span
+            if kind is ast.LengthDecl:
+                value = self._positive(item.value, LENGTH, "the length of `{}`", name)
+                if value is not None:
+                    length = value
+            elif kind is ast.MassDecl:
+                mass = self._positive(item.value, MASS, "the mass of `{}`", name)
+            elif kind is ast.OriginalDecl:
+                original = item.name
+            elif kind is ast.DirectionDecl:
+                direction = self.unit_vector(item.value, "the direction of `{}`", name)
+            elif kind is ast.ComDecl:
+                value = self._expect(item.value, NONE, "the centre of mass of `{}`", name)
+                if value is not None:
+                    if not 0.0 <= value <= 1.0:
                         self.report(
                             diagnostic(
                                 "VH112",
-                                f"the centre of mass of `{decl.name.value}` must be a fraction of its length between 0 and 1",
+                                f"the centre of mass of `{name}` must be a fraction of its length between 0 and 1",
                                 item.value.span,
                                 help="`com 0.455` puts it 45.5% of the way from the proximal end",
                             )
                         )
                     else:
-                        segment.com = com
-            elif isinstance(item, ast.GyrationDecl):
-                gyration = self._eval(units.expect, item.value, self.scope, NONE, f"the radius of gyration of `{decl.name.value}`")
-                if gyration is not None:
-                    if gyration <= 0:
+                        com = value
+            elif kind is ast.GyrationDecl:
+                value = self._expect(item.value, NONE, "the radius of gyration of `{}`", name)
+                if value is not None:
+                    if value <= 0:
                         self.report(diagnostic("VH112", "a radius of gyration must be positive", item.value.span, help="give it as a positive fraction of the length, e.g. `gyration 0.54 about proximal`"))
                     else:
-                        segment.gyration = gyration
-                        segment.gyration_about = item.about
+                        gyration, about = value, item.about
+        segment = Segment(
+            name, joint_name, length, DOWN.copy() if direction is None else direction, decl.span, mass, com, gyration, about, [], spans, original
+        )
         missing_length = ast.LengthDecl not in seen
         if missing_length:
             self.report(
                 diagnostic(
                     "VH112",
-                    f"segment `{decl.name.value}` has no length",
+                    f"segment `{name}` has no length",
                     decl.name.span,
                     help="add e.g. `length 0.211 H`",
                 )
@@ -291,22 +335,21 @@ class SkeletonBuilder:
         for site in sites:
             if not self._declare(site.name, "site"):
                 continue
-            if isinstance(site.target, ast.EndRef):
-                if site.target.segment is not None and site.target.segment.value != decl.name.value:
+            if type(site.target) is ast.EndRef:
+                if site.target.segment is not None and site.target.segment.value != name:
                     self.report(
                         diagnostic(
                             "VH101",
-                            f"site `{site.name.value}` belongs to `{decl.name.value}`; `end` here cannot name another segment",
+                            f"site `{site.name.value}` belongs to `{name}`; `end` here cannot name another segment",
                             site.target.segment.span,
                             help="write `at end`",
                         )
                     )
-                offset = segment.end if not missing_length else np.zeros(3)
+                offset = segment.end if not missing_length else np.zeros(3)  # float arrays of their own
             else:
-                offset = self._eval(units.expect_vector, site.target, self.scope, LENGTH, f"the position of site `{site.name.value}`")
-                offset = np.array(offset) if offset is not None else np.zeros(3)
-            original = site.original.name if site.original is not None else None
-            segment.sites.append(Site(site.name.value, decl.name.value, np.asarray(offset, dtype=float), site.span, original))
+                offset = self._expect_vector(site.target, LENGTH, "the position of site `{}`", site.name.value)
+                offset = np.asarray(offset, dtype=float) if offset is not None else np.zeros(3)
+            segment.sites.append(Site(site.name.value, name, offset, site.span, site.original.name if site.original is not None else None))
         return segment
 
     def _duplicate_property(self, item: ast.Node, first: ast.Node) -> None:
@@ -323,35 +366,36 @@ class SkeletonBuilder:
         segments: list[Segment] = []
         original: ast.OriginalDecl | None = None
         for item in decl.items:
-            if isinstance(item, ast.OriginalDecl):
-                if original is not None:
-                    self._duplicate_property(item, original)
-                    continue
-                original = item
-            elif isinstance(item, (ast.AtDecl, ast.DhDecl)):
+            kind = type(item)  # every AST class derives from Node directly
+            if kind is ast.DofDecl:
+                dof_decls.append(item)
+            elif kind is ast.AtDecl or kind is ast.DhDecl:
                 if placement is not None:
                     self._duplicate_property(item, placement)
                     continue
                 placement = item
-            elif isinstance(item, ast.OrientDecl):
+            elif kind is ast.SegmentDecl:
+                segment = self.segment(item, name)
+                if segment is not None:
+                    segments.append(segment)
+            elif kind is ast.OrientDecl:
                 if orient is not None:
                     self._duplicate_property(item, orient)
                     continue
                 orient = item
-            elif isinstance(item, ast.DofDecl):
-                dof_decls.append(item)
-            elif isinstance(item, ast.SegmentDecl):
-                segment = self.segment(item, name)
-                if segment is not None:
-                    segments.append(segment)
+            elif kind is ast.OriginalDecl:
+                if original is not None:
+                    self._duplicate_property(item, original)
+                    continue
+                original = item
         dofs = self.dofs(dof_decls, name)
-        offset = np.zeros(3)
-        rotation = np.eye(3)
+        offset = rotation = None  # zeros and the identity unless given
         kind = "root" if decl.parent is None else "end"
         pending = None
-        if isinstance(placement, ast.AtDecl) and isinstance(placement.target, ast.Vector):
-            value = self._eval(units.expect_vector, placement.target, self.scope, LENGTH, f"the offset of `{name}`")
-            offset = np.array(value) if value is not None else offset
+        if type(placement) is ast.AtDecl and type(placement.target) is ast.Vector:
+            value = self._expect_vector(placement.target, LENGTH, "the offset of `{}`", name)
+            if value is not None:
+                offset = np.array(value)
             kind = "vector"
         elif isinstance(placement, ast.DhDecl):
             params = {"a": 0.0, "alpha": 0.0, "d": 0.0, "theta": 0.0}
@@ -362,7 +406,7 @@ class SkeletonBuilder:
                     continue
                 seen[p.name] = p
                 dim = ANGLE if p.name in ("alpha", "theta") else LENGTH
-                params[p.name] = self._eval(units.expect, p.value, self.scope, dim, f"the DH parameter `{p.name}`", default=0.0)
+                params[p.name] = self._expect(p.value, dim, "the DH parameter `{}`", p.name, default=0.0)
             rotation, offset = dh_transform(params["a"], params["alpha"], params["d"], params["theta"])
             kind = "dh"
             if orient is not None:
@@ -388,15 +432,15 @@ class SkeletonBuilder:
                 )
             )
         if orient is not None:
-            axis = self.unit_vector(orient.axis, f"the orientation axis of `{name}`")
-            angle = self._eval(units.expect, orient.angle, self.scope, ANGLE, f"the orientation angle of `{name}`")
+            axis = self.unit_vector(orient.axis, "the orientation axis of `{}`", name)
+            angle = self._expect(orient.angle, ANGLE, "the orientation angle of `{}`", name)
             if axis is not None and angle is not None:
                 rotation = rotation_matrix(axis, angle)
         joint = Joint(
             name,
-            decl.parent.value if decl.parent else None,
-            offset,
-            rotation,
+            decl.parent.value if decl.parent is not None else None,
+            np.zeros(3) if offset is None else offset,
+            IDENTITY.copy() if rotation is None else rotation,
             dofs,
             segments,
             decl.span,
@@ -747,6 +791,17 @@ class SkeletonBuilder:
             table_span,
             profile_span,
         )
+
+
+_PROPERTY_NAMES: dict[type, str] = {}
+
+
+def _property_name(kind: type) -> str:
+    """A segment property's keyword from its AST class (LengthDecl -> "length")."""
+    name = _PROPERTY_NAMES.get(kind)
+    if name is None:
+        name = _PROPERTY_NAMES[kind] = kind.__name__.removesuffix("Decl").lower()
+    return name
 
 
 def _find_cycle(joints: dict[str, Joint], candidates: list[str]) -> list[str]:

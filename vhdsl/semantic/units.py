@@ -262,6 +262,97 @@ def evaluate(node, scope: Scope) -> Value:
     return value
 
 
+def quick_units(scope: Scope) -> dict[str, tuple[float, Dim, float]]:
+    """For :func:`quick_si`: each unit an expression may carry in ``scope`` -> (SI
+    factor, dim, largest magnitude); H and BM only when their
+    parameter is declared with the right kind (else the general path reports it).
+    Every bound is finite, so ``-bound <= x <= bound`` also says that ``x`` is finite."""
+    table: dict[str, tuple[float, Dim, float]] = {}
+    for unit, (factor, dim, bound) in _FIXED.items():
+        if bound is not None:
+            table[unit] = (factor, dim, bound)
+    for unit, (param, dim) in RELATIVE_UNITS.items():
+        base = scope.params.get(param)
+        bound = MAX_MAGNITUDE.get(dim)
+        if base is not None and base.dim == dim and bound is not None:
+            table[unit] = (base.si, dim, bound)
+    return table
+
+
+def quick_si(node, dim: Dim, table) -> float | None:
+    """``expect(node, scope, dim, ...)`` for the common case, with no call and no
+    message built: ``node`` one number, or its negation (``-120 deg``), plain or with
+    a unit (``table`` from :func:`quick_units`) of kind ``dim``, finite and within
+    range. None otherwise, and the caller then goes the general way, which gives the
+    value or reports why not. The same number as :func:`evaluate`, computed in the
+    same order (the unit's factor first, then the sign)."""
+    negated = type(node) is ast.Neg
+    if negated:
+        node = node.operand
+    if type(node) is not ast.Quantity:
+        return None
+    unit = node.unit
+    if unit is None:  # a plain number: its value as written, as evaluate gives it
+        if dim != NONE:
+            return None
+        si, bound = node.value, _PLAIN_BOUND
+    else:
+        entry = table.get(unit)
+        if entry is None or (entry[1] is not dim and entry[1] != dim):
+            return None
+        si, bound = node.value * entry[0], entry[2]
+    if negated:
+        si = -si
+    # finite and within range (a NaN fails both comparisons)
+    return si if -bound <= si <= bound else None
+
+
+def quick_vector(vector: ast.Vector, dim: Dim, table) -> tuple[float, float, float] | None:
+    """``expect_vector(vector, scope, dim, ...)`` for the common case (three numbers
+    or negated numbers, each plain under a trailing unit of kind ``dim`` or of that
+    kind itself, every one finite and within range): the same three floats; None
+    otherwise, for the general way to give or report."""
+    components = vector.components
+    if len(components) != 3:
+        return None
+    factor = None
+    if vector.unit is not None:
+        entry = table.get(vector.unit)
+        if entry is None or (entry[1] is not dim and entry[1] != dim):
+            return None
+        factor = entry[0]
+    out = []
+    for component in components:
+        negated = type(component) is ast.Neg
+        if negated:
+            component = component.operand
+        if type(component) is not ast.Quantity:
+            return None
+        unit = component.unit
+        if unit is None:
+            # A plain component is evaluated (and range-checked) as a plain number,
+            # then takes the trailing unit, as expect_vector scales it.
+            si = -component.value if negated else component.value
+            if not -_PLAIN_BOUND <= si <= _PLAIN_BOUND:  # finite and within range
+                return None
+            if factor is not None:
+                si = si * factor
+            elif dim != NONE:
+                return None
+        else:
+            entry = table.get(unit)
+            if entry is None or (entry[1] is not dim and entry[1] != dim):
+                return None
+            si = component.value * entry[0]
+            if negated:
+                si = -si
+            bound = entry[2]
+            if not -bound <= si <= bound:  # finite and within range
+                return None
+        out.append(si)
+    return out[0], out[1], out[2]
+
+
 def expect(node, scope: Scope, dim: Dim, what: str) -> float:
     """Evaluate ``node`` and require ``dim``; returns the SI magnitude.
 
