@@ -129,9 +129,10 @@ def test_the_index_finds_what_the_deletion_neighbourhoods_define():
 
 
 
-def _filed_by_definition(pool: list[str], key: str) -> set[str]:
-    """The candidates one character longer than ``key`` that become it with one deleted."""
-    return {c for c in pool if len(c) == len(key) + 1 and key in _deletions(c, 1)}
+def _filed_by_definition(one_shorter: dict[str, set[str]], key: str) -> set[str]:
+    """The candidates one character longer than ``key`` that become it with one deleted
+    (``one_shorter``: each candidate's names with one character deleted)."""
+    return {c for c, shorter in one_shorter.items() if len(c) == len(key) + 1 and key in shorter}
 
 
 @pytest.mark.parametrize("shape", ["random", "shared ends", "numbered"])
@@ -139,7 +140,7 @@ def test_bisection_and_the_index_file_the_same_candidates(shape):
     # _Length answers by bisection until its look-ups have cost about half an index,
     # then by the index: both must give the definition's set, on pools whose names
     # share little, share long beginnings and ends (big ranges), or are numbered.
-    rng = random.Random(hash(shape) % 1000)
+    rng = random.Random(sum(map(ord, shape)))  # str hashes differ from run to run
     if shape == "random":
         pool = sorted({"".join(rng.choice("abc_") for _ in range(6)) for _ in range(600)})
     elif shape == "shared ends":
@@ -154,14 +155,19 @@ def test_bisection_and_the_index_file_the_same_candidates(shape):
         for k in _deletions(c, 1) | _deletions(c, 2):
             keys.add(k)
             keys.add(k[: len(k) // 2] + rng.choice("abx0_") + k[len(k) // 2 + 1 :])
+    one_shorter = {c: _deletions(c, 1) for c in pool}
+    indexed_by_length: dict[int, suggest._Length] = {}
     for key in sorted(keys):
-        expected = _filed_by_definition(pool, key)
+        expected = _filed_by_definition(one_shorter, key)
         group = groups.get(len(key) + 1)
         if group is None:
             assert not expected
             continue
-        bisecting, indexed = suggest._Length(group), suggest._Length(group)
-        indexed.index()
+        bisecting = suggest._Length(group)
+        indexed = indexed_by_length.get(len(group[0]))
+        if indexed is None:  # one index a length: looking a key up leaves it as it was
+            indexed = indexed_by_length[len(group[0])] = suggest._Length(group)
+            indexed.index()
         assert set(bisecting.filed(key)) == expected == set(indexed.filed(key)), key
         assert bisecting.deletions is None  # a first look-up never builds the index
 
