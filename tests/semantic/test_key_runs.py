@@ -223,7 +223,7 @@ def lowered_and_linted(text: str, path: str, plain: bool = False):
 def test_runs_lower_and_lint_as_the_per_key_path(interpolation, loop, monkeypatch):
     """The IR's tracks, key times, spans and samples, and every lint finding (VH421's
     fast turns included), from a run's columns and from the per-key path."""
-    rng = random.Random(hash((interpolation, loop)) % 1000)
+    rng = random.Random(f"{interpolation}-{loop}")  # a str seed is reproducible; hash() of one is not
     text = generated_motion(rng, 60, mistakes=0.0).replace("  interpolate linear\n", f"  interpolate {interpolation}\n" + ("  loop\n" if loop else ""))
     text = text.replace("pelvis.rx = 10 deg", "pelvis.rx = 89 deg", 3)  # fast turns for VH421
     with_runs = lowered_and_linted(text, "runs.vh")
